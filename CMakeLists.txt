@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(sgcal VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(SGCAL_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
+option(SGCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SGCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SGCAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(cmake/SgcalWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+if(NOT CLI11_FOUND)
+  find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+  target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
+endif()
+
+# One library per part; dependencies point one way:
+#   scenes <- render <- vision <- calib <- pipeline
+add_subdirectory(scenes)
+add_subdirectory(render)
+add_subdirectory(vision)
+add_subdirectory(calib)
+add_subdirectory(pipeline)
+
+if(SGCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SGCAL_BUILD_BENCH AND NOT SGCAL_SANITIZE)
+  add_subdirectory(bench)
+endif()

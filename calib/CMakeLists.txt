@@ -1,0 +1,3 @@
+add_library(sgcal_calib evaluation.cc)
+sgcal_target_defaults(sgcal_calib)
+target_link_libraries(sgcal_calib PUBLIC sgcal_vision)

@@ -1,0 +1,3 @@
+add_library(sgcal_render leg_projection.cc)
+sgcal_target_defaults(sgcal_render)
+target_link_libraries(sgcal_render PUBLIC sgcal_scenes)

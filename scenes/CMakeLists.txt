@@ -1,0 +1,16 @@
+add_library(sgcal_scenes
+  camera.cc
+  default_scene.cc
+  errors.cc
+  geometry.cc
+  identification.cc
+  kinematics.cc
+  perturbation.cc
+  platform.cc
+  pose_plan.cc
+  random.cc
+  scene.cc
+  scene_yaml.cc
+  yaml_field.cc)
+sgcal_target_defaults(sgcal_scenes)
+target_link_libraries(sgcal_scenes PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)

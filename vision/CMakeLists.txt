@@ -1,0 +1,3 @@
+add_library(sgcal_vision cylinder_axis.cc)
+sgcal_target_defaults(sgcal_vision)
+target_link_libraries(sgcal_vision PUBLIC sgcal_render)
