@@ -1,5 +1,6 @@
 #include "scenes/scene_yaml.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -22,7 +23,9 @@ Iso3 ReadRigid(const YamlField& f, const Eigen::Matrix4d& M) {
   const Mat3 R = M.topLeftCorner<3, 3>();
   if ((R.transpose() * R - Mat3::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
     f.Fail("a rotation block that is orthonormal to 1e-6 with determinant +1", "a non-rigid matrix");
-  return MakeIso3(NearestRotation(R), M.topRightCorner<3, 1>());
+  // Re-orthonormalise only what people rounded; exact matrices stay bit for bit.
+  const bool exact = (R.transpose() * R - Mat3::Identity()).norm() < 1e-14;
+  return MakeIso3(exact ? R : NearestRotation(R), M.topRightCorner<3, 1>());
 }
 
 // {position_m, rpy_rad | rpy_deg} or {T: 4x4}.
@@ -41,19 +44,35 @@ Iso3 ReadPose(const YamlField& f) {
   return MakeIso3(RotationFromRpy(rpy), p);
 }
 
+// Six joint centres: a list of six [x, y, z], or a circle
+// {radius_m, angles_deg: [six angles], z_m} (angles about z from the x axis).
+PerLeg<Vec3> ReadJoints(const YamlField& f) {
+  PerLeg<Vec3> joints{};
+  if (f.present() && !f.has("radius_m") && !f.has("angles_deg")) {
+    f.RequireList(6);
+    for (size_t j = 0; j < 6; ++j) joints[j] = f[j].Vector3();
+    return joints;
+  }
+  f.RequireMap({"radius_m", "angles_deg", "z_m"});
+  const double radius = f["radius_m"].PositiveDouble();
+  const auto angles = f["angles_deg"].Doubles(6);
+  const double z = f["z_m"].DoubleOr(0.0);
+  for (size_t j = 0; j < 6; ++j) {
+    const double a = angles[j] * M_PI / 180.0;
+    joints[j] = Vec3(radius * std::cos(a), radius * std::sin(a), z);
+  }
+  return joints;
+}
+
 Platform ReadPlatform(const YamlField& f) {
   f.RequireMap({"name", "base_joints_m", "effector_joints_m", "encoder_offsets_m", "stroke_m", "leg", "plates",
                 "joint_limits_rad", "home_pose"});
   PlatformSpec s;
   if (f.has("name")) s.name = f["name"].String();
-  f["base_joints_m"].RequireList(6);
-  f["effector_joints_m"].RequireList(6);
+  s.A_in_base = ReadJoints(f["base_joints_m"]);
+  s.B_in_effector = ReadJoints(f["effector_joints_m"]);
   const auto q0 = f["encoder_offsets_m"].Doubles(6);
-  for (size_t j = 0; j < 6; ++j) {
-    s.A_in_base[j] = f["base_joints_m"][j].Vector3();
-    s.B_in_effector[j] = f["effector_joints_m"][j].Vector3();
-    s.q0_m[j] = q0[j];
-  }
+  std::copy(q0.begin(), q0.end(), s.q0_m.begin());
   const auto stroke = f["stroke_m"].Doubles(2);
   s.q_min_m = stroke[0];
   s.q_max_m = stroke[1];

@@ -1,1 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_executable(sgcal_tests
+  camera_test.cc
+  cylinder_axis_test.cc
+  evaluation_test.cc
+  geometry_test.cc
+  identification_test.cc
+  kinematics_test.cc
+  leg_projection_test.cc
+  perturbation_test.cc
+  pose_plan_test.cc
+  random_test.cc
+  scene_yaml_test.cc)
+sgcal_target_defaults(sgcal_tests)
+target_link_libraries(sgcal_tests PRIVATE sgcal_pipeline GTest::gtest_main)
+target_compile_definitions(sgcal_tests PRIVATE SGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sgcal_tests DISCOVERY_TIMEOUT 60)
+
+# Command-line behaviour: exit codes and messages (tests/cli_test.sh).
+set(SGCAL_BIN $<TARGET_FILE:sgcal>)
+set(CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+add_test(NAME cli.scene_show_default COMMAND ${CLI_TEST} 0 "Pose plan: extreme_leg_lengths, 15 poses" -- ${SGCAL_BIN} scene show)
+add_test(NAME cli.scene_show_yaml_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_yaml_roundtrip.sh ${SGCAL_BIN})
+add_test(NAME cli.scene_validate_example COMMAND ${CLI_TEST} 0 "ok" -- ${SGCAL_BIN} scene validate ${PROJECT_SOURCE_DIR}/examples/deltalab.yaml ${PROJECT_SOURCE_DIR}/examples/explicit-poses.yaml)
+add_test(NAME cli.help COMMAND ${CLI_TEST} 0 "Exit codes" -- ${SGCAL_BIN} --help)
+add_test(NAME cli.scene_show_help COMMAND ${CLI_TEST} 0 "built-in default scene" -- ${SGCAL_BIN} scene show --help)
+add_test(NAME cli.no_subcommand COMMAND ${CLI_TEST} 2 "subcommand" -- ${SGCAL_BIN})
+add_test(NAME cli.unknown_option COMMAND ${CLI_TEST} 2 "--frobnicate" -- ${SGCAL_BIN} scene show --frobnicate)
+add_test(NAME cli.validate_missing_file COMMAND ${CLI_TEST} 2 "no-such-file.yaml: cannot open" -- ${SGCAL_BIN} scene validate no-such-file.yaml)
+file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
+foreach(bad ${BAD_SCENES})
+  get_filename_component(name ${bad} NAME_WE)
+  # The first line of each bad scene says, after "# expect: ", what the message must contain.
+  file(STRINGS ${bad} first LIMIT_COUNT 1)
+  string(REGEX REPLACE "^# expect: " "" expect "${first}")
+  add_test(NAME cli.bad_scene.${name} COMMAND ${CLI_TEST} 2 "${expect}" -- ${SGCAL_BIN} scene validate ${bad})
+endforeach()
