@@ -1,1 +1,4 @@
-
+find_package(benchmark REQUIRED)
+add_executable(kinematics_bench kinematics_bench.cc)
+sgcal_target_defaults(kinematics_bench)
+target_link_libraries(kinematics_bench PRIVATE sgcal_scenes benchmark::benchmark)
