@@ -1,6 +1,7 @@
 #include "scenes/scene_yaml.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -278,6 +279,9 @@ Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
 }
 
 Scene LoadSceneFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path + ": not a regular file (expected a YAML scene file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file (expected a readable YAML file)");
   std::stringstream ss;

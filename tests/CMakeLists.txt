@@ -29,6 +29,7 @@ add_test(NAME cli.scene_show_help COMMAND ${CLI_TEST} 0 "built-in default scene"
 add_test(NAME cli.no_subcommand COMMAND ${CLI_TEST} 2 "subcommand" -- ${SGCAL_BIN})
 add_test(NAME cli.unknown_option COMMAND ${CLI_TEST} 2 "--frobnicate" -- ${SGCAL_BIN} scene show --frobnicate)
 add_test(NAME cli.validate_missing_file COMMAND ${CLI_TEST} 2 "no-such-file.yaml: cannot open" -- ${SGCAL_BIN} scene validate no-such-file.yaml)
+add_test(NAME cli.validate_directory COMMAND ${CLI_TEST} 2 "not a regular file" -- ${SGCAL_BIN} scene validate ${CMAKE_CURRENT_SOURCE_DIR})
 file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
 foreach(bad ${BAD_SCENES})
   get_filename_component(name ${bad} NAME_WE)

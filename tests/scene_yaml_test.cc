@@ -143,6 +143,26 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"degenerate look-at", "target_m: [0, 0, 0.15]", "target_m: [0.75, 0.0, 0.20]",
                 "field 'cameras[0].placement.look_at' (line 16): expected an eye distinct from the target"}));
 
+TEST(SceneYamlTest, DefaultSceneIsThePapersSetUp) {
+  const Scene s = DefaultScene();
+  EXPECT_EQ(ValidateScene(s), std::nullopt);
+  ASSERT_EQ(s.cameras.size(), 3u);  // L = 3 placements (section 4.1)
+  int equations = 0;
+  std::array<int, 6> seen{};
+  for (const Camera& c : s.cameras) {
+    ASSERT_EQ(c.observed_legs.size(), 4u);  // m_alpha = 4
+    equations += 4 * 3 / 2;
+    for (int leg : c.observed_legs) ++seen[static_cast<size_t>(leg - 1)];
+    EXPECT_EQ(c.intrinsics.width, 1024);
+    EXPECT_EQ(c.intrinsics.height, 768);
+    EXPECT_NEAR(c.intrinsics.fx, 6e-3 / 4.65e-6, 1e-9);  // 6 mm lens
+  }
+  EXPECT_GE(equations, 12);  // eq. 8
+  for (int n : seen) EXPECT_GE(n, 1);  // every leg observed at least once
+  EXPECT_EQ(s.pose_plan.kind, PosePlan::Kind::kExtremeLegLengths);
+  EXPECT_EQ(s.pose_plan.count, 15);
+}
+
 TEST(SceneYamlTest, NoCamerasIsRefused) {
   std::string text = ReadFile(testing::SourcePath("examples/explicit-poses.yaml"));
   const size_t from = text.find("cameras:\n"), to = text.find("poses:\n");
