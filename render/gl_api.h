@@ -71,9 +71,11 @@ namespace sgcal {
   X(PFNGLUNIFORM2FPROC, Uniform2f)                                                \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                                \
   X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                              \
+  X(PFNGLUNIFORM4FPROC, Uniform4f)                                                \
   X(PFNGLUNIFORM1FVPROC, Uniform1fv)                                              \
   X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                              \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
+  X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                                  \
   X(PFNGLDRAWARRAYSPROC, DrawArrays)
 
 struct GlFunctions {

@@ -7,7 +7,7 @@
 #include <GL/osmesa.h>
 #include <fmt/format.h>
 
-#include <mutex>
+#include <algorithm>
 
 #include "scenes/errors.h"
 

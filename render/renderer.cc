@@ -1,0 +1,429 @@
+#include "render/renderer.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "render/shaders.h"
+#include "scenes/errors.h"
+
+namespace sgcal {
+namespace {
+
+constexpr double kNear = 0.02, kFar = 20.0;
+constexpr int kMaxLights = 4;
+
+double RadicalInverse2(std::uint32_t i) {
+  i = (i << 16) | (i >> 16);
+  i = ((i & 0x55555555u) << 1) | ((i & 0xAAAAAAAAu) >> 1);
+  i = ((i & 0x33333333u) << 2) | ((i & 0xCCCCCCCCu) >> 2);
+  i = ((i & 0x0F0F0F0Fu) << 4) | ((i & 0xF0F0F0F0u) >> 4);
+  i = ((i & 0x00FF00FFu) << 8) | ((i & 0xFF00FF00u) >> 8);
+  return static_cast<double>(i) * 0x1.0p-32;
+}
+
+// Clip-space projection of camera-frame points for a W x H viewport (see renderer.h).
+Eigen::Matrix4f ProjectionFromK(double fx, double fy, double cx, double cy, int W, int H) {
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  P(0, 0) = 2.0 * fx / W;
+  P(0, 2) = 2.0 * (cx + 0.5) / W - 1.0;
+  P(1, 1) = -2.0 * fy / H;
+  P(1, 2) = 1.0 - 2.0 * (cy + 0.5) / H;
+  P(2, 2) = (kFar + kNear) / (kFar - kNear);
+  P(2, 3) = -2.0 * kFar * kNear / (kFar - kNear);
+  P(3, 2) = 1.0;
+  return P.cast<float>();
+}
+
+GLuint Compile(const GlFunctions& gl, GLenum type, const std::vector<const char*>& sources) {
+  const GLuint s = gl.CreateShader(type);
+  gl.ShaderSource(s, static_cast<GLsizei>(sources.size()), sources.data(), nullptr);
+  gl.CompileShader(s);
+  GLint ok = 0;
+  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    gl.GetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw RunError(std::string("renderer: shader does not compile: ") + log);
+  }
+  return s;
+}
+
+GLuint Link(const GlFunctions& gl, const char* vs, const std::vector<const char*>& fs) {
+  const GLuint p = gl.CreateProgram();
+  const GLuint v = Compile(gl, GL_VERTEX_SHADER, {vs}), f = Compile(gl, GL_FRAGMENT_SHADER, fs);
+  gl.AttachShader(p, v);
+  gl.AttachShader(p, f);
+  gl.LinkProgram(p);
+  gl.DeleteShader(v);
+  gl.DeleteShader(f);
+  GLint ok = 0;
+  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096];
+    gl.GetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw RunError(std::string("renderer: program does not link: ") + log);
+  }
+  return p;
+}
+
+GLuint MakeTexture(const GlFunctions& gl, GLint internal, GLenum format, GLenum type, int w, int h) {
+  GLuint t = 0;
+  gl.GenTextures(1, &t);
+  gl.BindTexture(GL_TEXTURE_2D, t);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, type, nullptr);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+GLuint MakeFramebuffer(const GlFunctions& gl, GLuint color, GLuint depth) {
+  GLuint f = 0;
+  gl.GenFramebuffers(1, &f);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, f);
+  if (color) gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
+  if (depth) gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
+  const GLenum buffers[1] = {color ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE)};
+  gl.DrawBuffers(1, buffers);
+  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw RunError("renderer: framebuffer incomplete");
+  return f;
+}
+
+void SetMatrix(const GlFunctions& gl, GLuint program, const char* name, const Eigen::Matrix4f& M) {
+  gl.UniformMatrix4fv(gl.GetUniformLocation(program, name), 1, GL_FALSE, M.data());  // column-major, as Eigen
+}
+
+}  // namespace
+
+const char* ToString(Shading shading) { return shading == Shading::kFlat ? "flat" : "photoreal"; }
+
+Shading ParseShading(const std::string& name) {
+  if (name == "flat") return Shading::kFlat;
+  if (name == "photoreal") return Shading::kPhotoreal;
+  throw InputError("--shading: expected flat or photoreal, got '" + name + "'");
+}
+
+std::string RenderOptions::Validate() const {
+  if (samples_per_pixel < 1 || samples_per_pixel > 4096)
+    return fmt::format("samples_per_pixel: expected 1..4096, got {}", samples_per_pixel);
+  if (shadow_map_size < 64 || shadow_map_size > 8192)
+    return fmt::format("shadow_map_size: expected 64..8192, got {}", shadow_map_size);
+  if (mesh.body_segments < 16) return fmt::format("mesh.body_segments: expected >= 16, got {}", mesh.body_segments);
+  return "";
+}
+
+std::vector<Eigen::Vector2d> SupersamplingOffsets(int n) {
+  std::vector<Eigen::Vector2d> s;
+  for (int i = 0; i < n; ++i) {
+    // Hammersley: x stratified in n strata, y the base-2 radical inverse (stratified when n is a power of two).
+    const double x = (i + 0.5) / n;
+    double y = RadicalInverse2(static_cast<std::uint32_t>(i)) + 0.5 / n;
+    y -= std::floor(y);
+    s.emplace_back(x - 0.5, y - 0.5);
+  }
+  return s;
+}
+
+struct Renderer::Gl {
+  GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
+  GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
+  int width = 0, height = 0;
+  GLuint pass_color = 0, pass_depth = 0, pass_fbo = 0, accum_color = 0, accum_fbo = 0, info_color = 0, info_fbo = 0;
+  GLuint shadow_depth[kMaxLights] = {}, shadow_fbo[kMaxLights] = {};
+};
+
+Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::make_unique<Gl>()) {
+  const std::string invalid = options.Validate();
+  if (!invalid.empty()) throw InputError("render options: " + invalid);
+  context_ = GlContext::Create(options.backend);
+  const GlFunctions& gl = context_->gl();
+  const char* const mode_headers[3] = {"#version 450 core\n#define SGCAL_MODE 0\n", "#version 450 core\n#define SGCAL_MODE 1\n",
+                                       "#version 450 core\n#define SGCAL_MODE 2\n"};
+  for (int m = 0; m < 3; ++m) {
+    gl_->mesh[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kMeshFragment});
+    gl_->cylinder[m] =
+        Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
+  }
+  gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
+  gl_->accumulate = Link(gl, shaders::kFullscreenVertex, {shaders::kAccumulateFragment});
+  gl.GenVertexArrays(1, &gl_->empty_vao);
+  for (auto [vao, vbo] : {std::pair{&gl_->vao, &gl_->vbo}, std::pair{&gl_->shadow_vao, &gl_->shadow_vbo}}) {
+    gl.GenVertexArrays(1, vao);
+    gl.GenBuffers(1, vbo);
+    gl.BindVertexArray(*vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, *vbo);
+    const auto stride = static_cast<GLsizei>(sizeof(MeshVertex));
+    auto offset = [](size_t o) { return reinterpret_cast<const void*>(o); };
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(MeshVertex, p_camera)));
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(MeshVertex, n_camera)));
+    gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(MeshVertex, p_base)));
+    gl.VertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride, offset(offsetof(MeshVertex, tex)));
+    gl.VertexAttribIPointer(4, 1, GL_INT, stride, offset(offsetof(MeshVertex, material)));
+    gl.VertexAttribIPointer(5, 1, GL_INT, stride, offset(offsetof(MeshVertex, leg)));
+    for (GLuint i = 0; i < 6; ++i) gl.EnableVertexAttribArray(i);
+  }
+  for (int i = 0; i < kMaxLights; ++i) {
+    gl_->shadow_depth[i] = MakeTexture(gl, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT, options.shadow_map_size,
+                                       options.shadow_map_size);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+    gl_->shadow_fbo[i] = MakeFramebuffer(gl, 0, gl_->shadow_depth[i]);
+  }
+}
+
+Renderer::~Renderer() = default;  // the context owns every GL object and frees them with it
+
+RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const PinholeIntrinsics& k,
+                               const Iso3& T_base_effector) {
+  const GlFunctions& gl = context_->gl();
+  const int W = k.width, H = k.height;
+  const int max_size = context_->max_framebuffer_size();
+  if (W > max_size || H > max_size)
+    throw InputError(fmt::format("camera '{}': resolution {}x{} beyond what the {} backend supports ({} px)", camera.name,
+                                 W, H, ToString(context_->backend()), max_size));
+  Gl& g = *gl_;
+  if (g.width != W || g.height != H) {
+    if (g.pass_fbo) {
+      const GLuint fbos[3] = {g.pass_fbo, g.accum_fbo, g.info_fbo};
+      gl.DeleteFramebuffers(3, fbos);
+      const GLuint textures[4] = {g.pass_color, g.pass_depth, g.accum_color, g.info_color};
+      gl.DeleteTextures(4, textures);
+    }
+    g.pass_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
+    g.pass_depth = MakeTexture(gl, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT, W, H);
+    g.pass_fbo = MakeFramebuffer(gl, g.pass_color, g.pass_depth);
+    g.info_color = MakeTexture(gl, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H);
+    g.info_fbo = MakeFramebuffer(gl, g.info_color, g.pass_depth);
+    g.accum_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
+    g.accum_fbo = MakeFramebuffer(gl, g.accum_color, 0);
+    g.width = W;
+    g.height = H;
+  }
+
+  const Iso3 T_camera_base = camera.T_camera_base();
+  const PlatformMesh mesh = BuildPlatformMesh(scene.platform, T_base_effector, T_camera_base, options_.mesh);
+  gl.BindVertexArray(g.vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)), mesh.vertices.data(),
+                GL_STREAM_DRAW);
+
+  // Materials in slot order; parts the scene leaves out get a neutral grey.
+  Material materials[kNumMaterialSlots];
+  for (int i = 0; i < kNumMaterialSlots; ++i) {
+    const auto it = scene.materials.find(MaterialParts()[static_cast<size_t>(i)]);
+    if (it != scene.materials.end()) materials[i] = it->second;
+  }
+  const bool flat = options_.shading == Shading::kFlat;
+  Vec3 env = Vec3::Zero();
+  for (const Light& l : scene.lights)
+    if (l.type == Light::Type::kEnvironment) env += l.intensity * l.color_rgb;
+  const Vec3 rgb_to_y(0.2126, 0.7152, 0.0722);
+  const float background = flat ? kFlatValues[kBackground]
+                                : static_cast<float>(materials[kBackground].base_color_rgb.cwiseProduct(env).dot(rgb_to_y));
+
+  // Shadow maps, one per point or area light, from the light towards the
+  // platform; the legs are meshed coarsely for them (shadows need no exact edge).
+  std::vector<const Light*> lights;
+  for (const Light& l : scene.lights)
+    if (l.type != Light::Type::kEnvironment && lights.size() < kMaxLights) lights.push_back(&l);
+  Eigen::Matrix4f light_vp[kMaxLights];
+  if (!flat && !lights.empty()) {
+    MeshOptions coarse = options_.mesh;
+    coarse.analytic_legs = false;
+    coarse.body_segments = coarse.rod_segments = 48;
+    const PlatformMesh shadow_mesh = BuildPlatformMesh(scene.platform, T_base_effector, T_camera_base, coarse);
+    gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_mesh.vertices.size() * sizeof(MeshVertex)),
+                  shadow_mesh.vertices.data(), GL_STREAM_DRAW);
+    gl.BindVertexArray(g.shadow_vao);
+    gl.UseProgram(g.shadow);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.Disable(GL_BLEND);
+    gl.Enable(GL_POLYGON_OFFSET_FILL);
+    gl.PolygonOffset(2.0f, 4.0f);
+    const Vec3 target(0.0, 0.0, 0.5 * scene.platform.T_base_effector_home().translation().z());
+    for (size_t i = 0; i < lights.size(); ++i) {
+      const Vec3& eye = lights[i]->position_in_base;
+      const auto T_base_light =
+          LookAt(eye, target, std::abs((target - eye).normalized().z()) > 0.99 ? Vec3::UnitX() : Vec3::UnitZ());
+      SGCAL_CHECK(T_base_light.has_value(), "light at the platform centre");
+      const double d = (target - eye).norm();
+      const double half = std::asin(std::min(0.95, 0.7 / d));
+      const int S = options_.shadow_map_size;
+      const double f = 0.5 * S / std::tan(half);
+      light_vp[i] = ProjectionFromK(f, f, 0.5 * (S - 1), 0.5 * (S - 1), S, S) * T_base_light->inverse().matrix().cast<float>();
+      gl.BindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[i]);
+      gl.Viewport(0, 0, S, S);
+      gl.Clear(GL_DEPTH_BUFFER_BIT);
+      SetMatrix(gl, g.shadow, "u_light_vp", light_vp[i]);
+      gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(shadow_mesh.vertices.size()));
+    }
+    gl.Disable(GL_POLYGON_OFFSET_FILL);
+  }
+
+  // Uniforms shared by the mesh and cylinder programs.
+  const Eigen::Matrix3f R_base_camera = camera.T_base_camera.linear().cast<float>();
+  const int mode = flat ? 0 : 1;
+  for (const GLuint program : {g.mesh[mode], g.cylinder[mode], g.mesh[2], g.cylinder[2]}) {
+    gl.UseProgram(program);
+    gl.Uniform1fv(gl.GetUniformLocation(program, "u_flat_value"), kNumMaterialSlots, kFlatValues);
+    float base_color[3 * kNumMaterialSlots], metallic[kNumMaterialSlots], roughness[kNumMaterialSlots];
+    GLint texture[kNumMaterialSlots];
+    for (int i = 0; i < kNumMaterialSlots; ++i) {
+      for (int c = 0; c < 3; ++c) base_color[3 * i + c] = static_cast<float>(materials[i].base_color_rgb[c]);
+      metallic[i] = static_cast<float>(materials[i].metallic);
+      roughness[i] = static_cast<float>(materials[i].roughness);
+      const std::string& t = materials[i].texture;
+      texture[i] = t == "brushed" ? 1 : t == "checker" ? 2 : t == "noise" ? 3 : 0;
+    }
+    gl.Uniform3fv(gl.GetUniformLocation(program, "u_base_color"), kNumMaterialSlots, base_color);
+    gl.Uniform1fv(gl.GetUniformLocation(program, "u_metallic"), kNumMaterialSlots, metallic);
+    gl.Uniform1fv(gl.GetUniformLocation(program, "u_roughness"), kNumMaterialSlots, roughness);
+    gl.Uniform1iv(gl.GetUniformLocation(program, "u_texture"), kNumMaterialSlots, texture);
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_num_lights"), flat ? 0 : static_cast<GLint>(lights.size()));
+    gl.Uniform3f(gl.GetUniformLocation(program, "u_env_radiance"), static_cast<float>(env.x()), static_cast<float>(env.y()),
+                 static_cast<float>(env.z()));
+    gl.UniformMatrix3fv(gl.GetUniformLocation(program, "u_R_base_camera"), 1, GL_FALSE, R_base_camera.data());
+    const Vec3 t_base_camera = camera.T_base_camera.translation();
+    gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
+                 static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
+    gl.Uniform1f(gl.GetUniformLocation(program, "u_image_height"), static_cast<float>(H));
+    for (size_t i = 0; i < lights.size(); ++i) {
+      const std::string idx = fmt::format("[{}]", i);
+      gl.Uniform1i(gl.GetUniformLocation(program, ("u_light_type" + idx).c_str()),
+                   lights[i]->type == Light::Type::kArea ? 1 : 0);
+      const Vec3 n = T_camera_base.linear() * lights[i]->direction_in_base.normalized();
+      gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_normal" + idx).c_str()), static_cast<float>(n.x()),
+                   static_cast<float>(n.y()), static_cast<float>(n.z()));
+      const double area = lights[i]->type == Light::Type::kArea ? lights[i]->width_m * lights[i]->height_m : 1.0;
+      const Vec3 power = lights[i]->intensity * area * lights[i]->color_rgb;
+      gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_power" + idx).c_str()), static_cast<float>(power.x()),
+                   static_cast<float>(power.y()), static_cast<float>(power.z()));
+      SetMatrix(gl, program, ("u_light_vp" + idx).c_str(), light_vp[i]);
+      gl.Uniform1i(gl.GetUniformLocation(program, ("u_shadow" + idx).c_str()), static_cast<GLint>(i));
+    }
+  }
+  for (size_t i = 0; i < kMaxLights; ++i) {
+    gl.ActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
+    gl.BindTexture(GL_TEXTURE_2D, g.shadow_depth[i]);
+  }
+
+  // One pass: the meshed parts, then each analytic cylinder.
+  auto draw_scene = [&](int m, double cx, double cy) {
+    const Eigen::Matrix4f P = ProjectionFromK(k.fx, k.fy, cx, cy, W, H);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.Disable(GL_BLEND);
+    gl.BindVertexArray(g.vao);
+    gl.UseProgram(g.mesh[m]);
+    SetMatrix(gl, g.mesh[m], "u_projection", P);
+    gl.DrawArrays(GL_TRIANGLES, 0, mesh.mesh_vertex_count);
+    const GLuint cyl = g.cylinder[m];
+    gl.UseProgram(cyl);
+    SetMatrix(gl, cyl, "u_projection", P);
+    gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(k.fx), static_cast<float>(k.fy),
+                 static_cast<float>(cx), static_cast<float>(cy));
+    for (const CylinderImpostor& c : mesh.cylinders) {
+      gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
+                   static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
+      gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_axis"), static_cast<float>(c.u_camera.x()),
+                   static_cast<float>(c.u_camera.y()), static_cast<float>(c.u_camera.z()));
+      gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_length"), static_cast<float>(c.length_m));
+      gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
+      gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
+    }
+  };
+
+  const std::vector<Eigen::Vector2d> offsets = SupersamplingOffsets(options_.samples_per_pixel);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  gl.Viewport(0, 0, W, H);
+  gl.ClearColor(0, 0, 0, 0);
+  gl.Clear(GL_COLOR_BUFFER_BIT);
+  const float weight = 1.0f / static_cast<float>(offsets.size());
+  for (size_t s = 0; s < offsets.size(); ++s) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, g.pass_fbo);
+    gl.Viewport(0, 0, W, H);
+    gl.ClearColor(background, background, background, 1.0f);
+    gl.ClearDepth(1.0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (!flat) {
+      // This pass's point on each area light (stratified like the pixel samples).
+      for (const GLuint program : {g.mesh[mode], g.cylinder[mode]}) {
+        gl.UseProgram(program);
+        for (size_t i = 0; i < lights.size(); ++i) {
+          Vec3 p = lights[i]->position_in_base;
+          if (lights[i]->type == Light::Type::kArea) {
+            const Vec3 n = lights[i]->direction_in_base.normalized();
+            const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+            const Eigen::Vector2d xi = offsets[(s * 7 + 3) % offsets.size()];
+            p += xi.x() * lights[i]->width_m * e1 + xi.y() * lights[i]->height_m * e2;
+          }
+          const Vec3 pc = T_camera_base * p;
+          gl.Uniform3f(gl.GetUniformLocation(program, fmt::format("u_light_pos[{}]", i).c_str()),
+                       static_cast<float>(pc.x()), static_cast<float>(pc.y()), static_cast<float>(pc.z()));
+        }
+      }
+    }
+    // Shift the principal point by -s: pixel i then samples the image at i + s.
+    draw_scene(mode, k.cx - offsets[s].x(), k.cy - offsets[s].y());
+    // Add this pass into the accumulation buffer.
+    gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_ONE, GL_ONE);
+    gl.UseProgram(g.accumulate);
+    gl.ActiveTexture(GL_TEXTURE0 + kMaxLights);
+    gl.BindTexture(GL_TEXTURE_2D, g.pass_color);
+    gl.Uniform1i(gl.GetUniformLocation(g.accumulate, "u_pass"), kMaxLights);
+    gl.Uniform1f(gl.GetUniformLocation(g.accumulate, "u_weight"), weight);
+    gl.BindVertexArray(g.empty_vao);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  }
+  gl.Disable(GL_BLEND);
+
+  RenderedImage out;
+  out.width = W;
+  out.height = H;
+  const size_t row = static_cast<size_t>(W), pixels = row * static_cast<size_t>(H);
+  std::vector<float> buffer(pixels * 4);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, W, H, GL_RED, GL_FLOAT, buffer.data());
+  out.value.resize(pixels);
+  for (int r = 0; r < H; ++r)  // GL's row 0 is the bottom one: flip so that v points down
+    std::memcpy(out.value.data() + static_cast<size_t>(r) * row, buffer.data() + static_cast<size_t>(H - 1 - r) * row,
+                row * sizeof(float));
+
+  if (options_.depth || options_.masks) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, g.info_fbo);
+    gl.Viewport(0, 0, W, H);
+    gl.ClearColor(0, 0, 0, 0);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    draw_scene(2, k.cx, k.cy);
+    gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, buffer.data());
+    if (options_.depth) out.depth_m.resize(pixels);
+    if (options_.masks) out.mask.resize(pixels);
+    for (int r = 0; r < H; ++r) {
+      for (int c = 0; c < W; ++c) {
+        const float* px = buffer.data() + (static_cast<size_t>(H - 1 - r) * row + static_cast<size_t>(c)) * 4;
+        const size_t i = static_cast<size_t>(r) * row + static_cast<size_t>(c);
+        if (options_.depth) out.depth_m[i] = px[0];
+        if (options_.masks) out.mask[i] = static_cast<std::uint8_t>(px[1] + 0.5f);
+      }
+    }
+  }
+  const GLenum error = gl.GetError();
+  if (error != GL_NO_ERROR) throw RunError(fmt::format("renderer: OpenGL error 0x{:x}", error));
+  return out;
+}
+
+}  // namespace sgcal

@@ -1,0 +1,83 @@
+// Off-screen rendering of a scene at one pose through one camera.
+//
+// Projection from K (conventions.md): a camera-frame point (x, y, z) lands at
+// u = fx x / z + cx, v = fy y / z + cy, with pixel (0, 0) the centre of the
+// top-left pixel. In clip space, for a viewport of W x H,
+//   x_c = (2 fx / W) x + (2 (cx + 0.5) / W - 1) z,
+//   y_c = -(2 fy / H) y + (1 - 2 (cy + 0.5) / H) z,   w_c = z,
+// so GL's pixel centres (i + 0.5 in window coordinates) are sgcal's integer
+// pixels, and rows are flipped on read-back to put v down.
+//
+// Antialiasing is supersampling by accumulation: each of N passes shifts the
+// principal point by a sub-pixel offset s_k (a Hammersley set: x and y
+// projections both stratified in N), renders point-sampled, and the passes
+// are averaged in 32-bit float. A pixel's value is then the mean of N point
+// samples of the scene inside it: in flat shading exactly
+// background + coverage_N x (part - background), coverage_N the sampled coverage.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/gl_context.h"
+#include "render/scene_mesh.h"
+#include "scenes/scene.h"
+
+namespace sgcal {
+
+enum class Shading { kPhotoreal, kFlat };
+const char* ToString(Shading shading);
+Shading ParseShading(const std::string& name);  // throws InputError
+
+// The constant values of flat shading, per material slot (MaterialSlot order).
+inline constexpr float kFlatValues[kNumMaterialSlots] = {1.0f, 0.75f, 0.6f, 0.35f, 0.45f, 0.2f, 0.1f};
+
+struct RenderOptions {
+  Shading shading = Shading::kPhotoreal;
+  int samples_per_pixel = 16;   // accumulation passes (>= 1)
+  GlBackend backend = GlBackend::kOsmesa;
+  int shadow_map_size = 2048;
+  bool depth = false;           // also render camera z (m) per pixel
+  bool masks = false;           // also render the leg index (1..6, 0 none) per pixel
+  MeshOptions mesh;
+  std::string Validate() const;  // empty when usable
+};
+
+struct RenderedImage {
+  int width = 0, height = 0;
+  // Row-major, v down. Photoreal: luminance Y of the linear RGB radiance (the
+  // sensor is monochrome); flat: the parts' constant values, mixed by coverage.
+  std::vector<float> value;
+  std::vector<float> depth_m;      // camera z at the pixel centre, 0 for background (if asked)
+  std::vector<std::uint8_t> mask;  // leg index at the pixel centre (if asked)
+};
+
+// The sub-pixel offsets of the N accumulation passes, each in [-0.5, 0.5).
+std::vector<Eigen::Vector2d> SupersamplingOffsets(int n);
+
+class Renderer {
+ public:
+  // Creates the GL context; throws RunError when the backend is missing.
+  explicit Renderer(const RenderOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const RenderOptions& options() const { return options_; }
+  const GlContext& context() const { return *context_; }
+
+  // Renders `scene`'s platform at T_base_effector through `camera`, whose image
+  // has `intrinsics` (the camera's own, or a wider one for distortion).
+  // Throws InputError when the resolution exceeds what the backend supports.
+  RenderedImage Render(const Scene& scene, const Camera& camera, const PinholeIntrinsics& intrinsics,
+                       const Iso3& T_base_effector);
+
+ private:
+  struct Gl;
+  RenderOptions options_;
+  std::unique_ptr<GlContext> context_;
+  std::unique_ptr<Gl> gl_;
+};
+
+}  // namespace sgcal

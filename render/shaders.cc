@@ -1,0 +1,224 @@
+#include "render/shaders.h"
+
+namespace sgcal::shaders {
+
+const char* const kSceneVertex = R"(#version 450 core
+layout(location = 0) in vec3 a_p_camera;
+layout(location = 1) in vec3 a_n_camera;
+layout(location = 2) in vec3 a_p_base;
+layout(location = 3) in vec2 a_tex;
+layout(location = 4) in int a_material;
+layout(location = 5) in int a_leg;
+uniform mat4 u_projection;
+out vec3 v_p_camera;
+out vec3 v_n_camera;
+out vec3 v_p_base;
+out vec2 v_tex;
+flat out int v_material;
+flat out int v_leg;
+void main() {
+  v_p_camera = a_p_camera;
+  v_n_camera = a_n_camera;
+  v_p_base = a_p_base;
+  v_tex = a_tex;
+  v_material = a_material;
+  v_leg = a_leg;
+  gl_Position = u_projection * vec4(a_p_camera, 1.0);
+}
+)";
+
+const char* const kFragmentCommon = R"(
+// SGCAL_MODE (defined before this text): 0 flat (constant value per part),
+// 1 photoreal (luminance of the linear RGB radiance: the sensor is
+// monochrome), 2 info (camera z, leg, material).
+uniform float u_flat_value[7];
+uniform vec3 u_base_color[7];
+uniform float u_metallic[7];
+uniform float u_roughness[7];
+uniform int u_texture[7];          // 0 none, 1 brushed, 2 checker, 3 noise
+uniform int u_num_lights;
+uniform int u_light_type[4];       // 0 point, 1 area
+uniform vec3 u_light_pos[4];       // camera frame (this pass's sample on an area light)
+uniform vec3 u_light_normal[4];    // camera frame, area lights
+uniform vec3 u_light_power[4];     // colour x intensity (x area for area lights)
+uniform mat4 u_light_vp[4];        // base frame -> light clip
+uniform sampler2DShadow u_shadow[4];
+uniform vec3 u_env_radiance;
+uniform mat3 u_R_base_camera;
+layout(location = 0) out vec4 o_out;
+
+const float PI = 3.14159265358979;
+
+uint Hash(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+float Hash01(ivec2 c) { return float(Hash(uint(c.x) * 1973u + Hash(uint(c.y) + 9277u))) / 4294967295.0; }
+float ValueNoise(vec2 p) {
+  ivec2 i = ivec2(floor(p));
+  vec2 f = fract(p);
+  f = f * f * (3.0 - 2.0 * f);
+  return mix(mix(Hash01(i), Hash01(i + ivec2(1, 0)), f.x), mix(Hash01(i + ivec2(0, 1)), Hash01(i + ivec2(1, 1)), f.x), f.y);
+}
+
+float Shadow(int i, vec3 p_base) {
+  vec4 c = u_light_vp[i] * vec4(p_base, 1.0);
+  vec3 uvz = (c.xyz / c.w) * 0.5 + 0.5;
+  if (c.w <= 0.0 || any(lessThan(uvz.xy, vec2(0.0))) || any(greaterThan(uvz.xy, vec2(1.0)))) return 1.0;
+  return texture(u_shadow[i], vec3(uvz.xy, uvz.z - 0.0005));  // 2x2 percentage-closer filter
+}
+
+vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg) {
+  vec3 albedo = u_base_color[material];
+  float metallic = u_metallic[material];
+  float rough = u_roughness[material];
+  int tex = u_texture[material];
+  if (tex == 1) {         // brushed: fine streaks along the part's axis
+    float s = Hash01(ivec2(int(floor(tex_coord.y * 900.0)), leg)) - 0.5;
+    albedo *= 1.0 + 0.06 * s;
+    rough = clamp(rough + 0.08 * s, 0.02, 1.0);
+  } else if (tex == 2) {  // checker: 50 mm squares
+    ivec2 c = ivec2(floor(p_base.xy / 0.05));
+    albedo *= ((c.x + c.y) & 1) == 0 ? 1.15 : 0.85;
+  } else if (tex == 3) {  // noise: speckled paint
+    albedo *= 0.9 + 0.2 * ValueNoise(p_base.xy * 400.0);
+  }
+  vec3 N = normalize(n_camera);
+  vec3 V = normalize(-p_camera);
+  if (dot(N, V) < 0.0) N = -N;
+  float nv = max(dot(N, V), 1e-4);
+  vec3 F0 = mix(vec3(0.04), albedo, metallic);
+  float a = max(rough * rough, 1e-3);
+  float a2 = a * a;
+  float k = (rough + 1.0) * (rough + 1.0) / 8.0;
+  vec3 color = vec3(0.0);
+  for (int i = 0; i < u_num_lights; ++i) {
+    vec3 Ld = u_light_pos[i] - p_camera;
+    float d2 = dot(Ld, Ld);
+    vec3 L = Ld / sqrt(d2);
+    float nl = dot(N, L);
+    if (nl <= 0.0) continue;
+    vec3 power = u_light_power[i] / d2;
+    if (u_light_type[i] == 1) power *= max(dot(u_light_normal[i], -L), 0.0);
+    vec3 H = normalize(L + V);
+    float nh = max(dot(N, H), 0.0);
+    float D = a2 / (PI * pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+    float G = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
+    vec3 F = F0 + (1.0 - F0) * pow(1.0 - max(dot(V, H), 0.0), 5.0);
+    vec3 spec = D * G * F / (4.0 * nv * nl);
+    vec3 kd = (1.0 - F) * (1.0 - metallic);
+    color += (kd * albedo / PI + spec) * power * nl * Shadow(i, p_base);
+  }
+  // Environment: a sky that is brighter above, darker towards the floor.
+  vec3 n_base = u_R_base_camera * N;
+  vec3 env = u_env_radiance * (0.35 + 0.65 * clamp(0.5 + 0.5 * n_base.z, 0.0, 1.0));
+  color += env * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
+  return color;
+}
+
+void Emit(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg) {
+#if SGCAL_MODE == 0
+  o_out = vec4(u_flat_value[material]);
+#elif SGCAL_MODE == 1
+  o_out = vec4(dot(Radiance(p_camera, n_camera, p_base, tex_coord, material, leg), vec3(0.2126, 0.7152, 0.0722)));
+#else
+  o_out = vec4(p_camera.z, float(leg), float(material), 1.0);
+#endif
+}
+)";
+
+const char* const kMeshFragment = R"(
+in vec3 v_p_camera;
+in vec3 v_n_camera;
+in vec3 v_p_base;
+in vec2 v_tex;
+flat in int v_material;
+flat in int v_leg;
+void main() { Emit(v_p_camera, v_n_camera, v_p_base, v_tex, v_material, v_leg); }
+)";
+
+// Ray casting of a finite cylinder (start A, unit axis u, length L, radius R)
+// from the camera centre through this sample. The sample's ray comes from
+// gl_FragCoord and K (u_intrinsics = fx, fy, cx', cy' with this pass's
+// sub-pixel shift), not from interpolated positions. With w = -A, the ray
+// t d meets the infinite cylinder where a t^2 + 2 b t + c = 0, a = 1 - (d.u)^2,
+// b = d.w - (d.u)(w.u), c = |w|^2 - (w.u)^2 - R^2; its discriminant equals
+// a (R^2 - dist^2), dist the distance between the ray and the axis, which is
+// computed directly (w . (d x u) / |d x u|) for a well-conditioned silhouette.
+const char* const kCylinderFragment = R"(
+flat in int v_material;
+flat in int v_leg;
+uniform vec3 u_cyl_start;
+uniform vec3 u_cyl_axis;
+uniform float u_cyl_length;
+uniform float u_cyl_radius;
+uniform vec4 u_intrinsics;
+uniform float u_image_height;
+uniform mat4 u_projection;
+uniform vec3 u_t_base_camera;
+void main() {
+  float ui = gl_FragCoord.x - 0.5;
+  float vi = u_image_height - gl_FragCoord.y - 0.5;
+  vec3 d = normalize(vec3((ui - u_intrinsics.z) / u_intrinsics.x, (vi - u_intrinsics.w) / u_intrinsics.y, 1.0));
+  vec3 A = u_cyl_start, u = u_cyl_axis;
+  float R = u_cyl_radius, L = u_cyl_length;
+  vec3 w = -A;
+  float du = dot(d, u), wu = dot(w, u);
+  float t = 1e30;
+  vec3 n = vec3(0.0);
+  float s_hit = 0.0;
+  vec3 dxu = cross(d, u);
+  float a = dot(dxu, dxu);
+  if (a > 1e-12) {
+    float dist = dot(w, dxu) / sqrt(a);
+    if (abs(dist) <= R) {
+      float b = dot(d, w) - du * wu;
+      float ts = (-b - sqrt(a * (R * R - dist * dist))) / a;
+      float s = ts * du + wu;
+      if (ts > 0.0 && s >= 0.0 && s <= L) { t = ts; s_hit = s; n = normalize(ts * d - A - s * u); }
+    }
+  }
+  for (int e = 0; e < 2; ++e) {
+    float sc = (e == 0) ? 0.0 : L;
+    if (abs(du) < 1e-12) break;
+    float tc = (sc - wu) / du;
+    vec3 q = tc * d - A - sc * u;
+    if (tc > 0.0 && tc < t && dot(q, q) <= R * R) { t = tc; s_hit = sc; n = (e == 0) ? -u : u; }
+  }
+  if (t >= 1e30) discard;
+  vec3 P = t * d;
+  vec4 clip = u_projection * vec4(P, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  vec3 e1 = abs(u.x) < 0.9 ? normalize(cross(u, vec3(1.0, 0.0, 0.0))) : normalize(cross(u, vec3(0.0, 1.0, 0.0)));
+  vec3 e2 = cross(u, e1);
+  vec3 radial = P - A - s_hit * u;
+  vec2 tex_coord = vec2(s_hit, atan(dot(radial, e2), dot(radial, e1)));
+  Emit(P, n, u_R_base_camera * P + u_t_base_camera, tex_coord, v_material, v_leg);
+}
+)";
+
+const char* const kShadowVertex = R"(#version 450 core
+layout(location = 2) in vec3 a_p_base;
+uniform mat4 u_light_vp;
+void main() { gl_Position = u_light_vp * vec4(a_p_base, 1.0); }
+)";
+
+const char* const kEmptyFragment = R"(#version 450 core
+void main() {}
+)";
+
+const char* const kFullscreenVertex = R"(#version 450 core
+void main() {
+  vec2 p = vec2((gl_VertexID == 1) ? 3.0 : -1.0, (gl_VertexID == 2) ? 3.0 : -1.0);
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+
+const char* const kAccumulateFragment = R"(#version 450 core
+uniform sampler2D u_pass;
+uniform float u_weight;
+layout(location = 0) out float o_value;
+void main() { o_value = u_weight * texelFetch(u_pass, ivec2(gl_FragCoord.xy), 0).r; }
+)";
+
+}  // namespace sgcal::shaders
