@@ -412,12 +412,16 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, buffer.data());
     if (options_.depth) out.depth_m.resize(pixels);
     if (options_.masks) out.mask.resize(pixels);
+    if (options_.masks) out.material.assign(pixels, static_cast<std::uint8_t>(kBackground));
     for (int r = 0; r < H; ++r) {
       for (int c = 0; c < W; ++c) {
         const float* px = buffer.data() + (static_cast<size_t>(H - 1 - r) * row + static_cast<size_t>(c)) * 4;
         const size_t i = static_cast<size_t>(r) * row + static_cast<size_t>(c);
         if (options_.depth) out.depth_m[i] = px[0];
-        if (options_.masks) out.mask[i] = static_cast<std::uint8_t>(px[1] + 0.5f);
+        if (options_.masks) {
+          out.mask[i] = static_cast<std::uint8_t>(px[1] + 0.5f);
+          if (px[3] > 0.5f) out.material[i] = static_cast<std::uint8_t>(px[2] + 0.5f);
+        }
       }
     }
   }

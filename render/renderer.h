@@ -51,6 +51,7 @@ struct RenderedImage {
   std::vector<float> value;
   std::vector<float> depth_m;      // camera z at the pixel centre, 0 for background (if asked)
   std::vector<std::uint8_t> mask;  // leg index at the pixel centre (if asked)
+  std::vector<std::uint8_t> material;  // MaterialSlot at the pixel centre (with the mask)
 };
 
 // The sub-pixel offsets of the N accumulation passes, each in [-0.5, 0.5).

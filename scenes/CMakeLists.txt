@@ -10,6 +10,7 @@ add_library(sgcal_scenes
   pose_plan.cc
   random.cc
   scene.cc
+  sensor.cc
   scene_yaml.cc
   yaml_field.cc)
 sgcal_target_defaults(sgcal_scenes)

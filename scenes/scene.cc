@@ -99,6 +99,11 @@ std::optional<ValidationError> ValidateScene(const Scene& scene) {
     if (std::find(textures.begin(), textures.end(), m.texture) == textures.end())
       return ValidationError{where + ".texture", "one of none, brushed, checker, noise", "'" + m.texture + "'"};
   }
+  const std::string sensor = scene.sensor.Validate();
+  if (!sensor.empty()) {
+    const size_t colon = sensor.find(": expected ");
+    return ValidationError{"sensor." + sensor.substr(0, colon), sensor.substr(colon + 11), ""};
+  }
   return std::nullopt;
 }
 

@@ -10,6 +10,7 @@
 #include "scenes/camera.h"
 #include "scenes/platform.h"
 #include "scenes/pose_plan.h"
+#include "scenes/sensor.h"
 
 namespace sgcal {
 
@@ -44,6 +45,7 @@ struct Scene {
   std::vector<Light> lights;
   std::map<std::string, Material> materials;  // keyed by MaterialParts()
   PosePlan pose_plan;
+  SensorOptions sensor;  // one sensor model for every camera of the scene
 };
 
 // Checks what the pieces cannot check alone: at least one camera, legs named

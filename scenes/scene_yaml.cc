@@ -179,6 +179,38 @@ Material ReadMaterial(const YamlField& f) {
   return m;
 }
 
+SensorOptions ReadSensor(const YamlField& f) {
+  f.RequireMap({"enabled", "exposure_photons", "quantum_efficiency", "full_well_e", "dark_noise_e", "dsnu_e", "prnu",
+                "gain_dn_per_e", "black_level_dn", "bits", "gamma", "vignetting", "defocus_sigma_px",
+                "exposures_averaged", "noise"});
+  SensorOptions s;
+  auto boolean = [&](const char* key, bool fallback) {
+    if (!f.has(key)) return fallback;
+    const std::string v = f[key].String();
+    if (v == "true") return true;
+    if (v == "false") return false;
+    f[key].Fail("true or false");
+  };
+  s.enabled = boolean("enabled", s.enabled);
+  s.noise = boolean("noise", s.noise);
+  s.exposure_photons = f["exposure_photons"].DoubleOr(s.exposure_photons);
+  s.quantum_efficiency = f["quantum_efficiency"].DoubleOr(s.quantum_efficiency);
+  s.full_well_e = f["full_well_e"].DoubleOr(s.full_well_e);
+  s.dark_noise_e = f["dark_noise_e"].DoubleOr(s.dark_noise_e);
+  s.dsnu_e = f["dsnu_e"].DoubleOr(s.dsnu_e);
+  s.prnu = f["prnu"].DoubleOr(s.prnu);
+  s.gain_dn_per_e = f["gain_dn_per_e"].DoubleOr(s.gain_dn_per_e);
+  s.black_level_dn = f["black_level_dn"].DoubleOr(s.black_level_dn);
+  if (f.has("bits")) s.bits = f["bits"].Int();
+  s.gamma = f["gamma"].DoubleOr(s.gamma);
+  s.vignetting = f["vignetting"].DoubleOr(s.vignetting);
+  s.defocus_sigma_px = f["defocus_sigma_px"].DoubleOr(s.defocus_sigma_px);
+  if (f.has("exposures_averaged")) s.exposures_averaged = f["exposures_averaged"].Int();
+  const std::string invalid = s.Validate();
+  if (!invalid.empty()) f.FailWithMessage(invalid);
+  return s;
+}
+
 PosePlan ReadPosePlan(const YamlField& f) {
   f.RequireMap({"plan", "count", "band_fraction", "translation_half_range_m", "rotation_half_range_rad",
                 "stroke_margin_m", "min_rcond", "max_attempts_per_pose", "list"});
@@ -247,7 +279,7 @@ void EmitMatrix(YAML::Emitter& out, const Iso3& T) {
 
 Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
   const YamlField root = YamlField::Parse(text, source_name);
-  root.RequireMap({"format", "version", "name", "seed", "platform", "cameras", "lights", "materials", "poses"});
+  root.RequireMap({"format", "version", "name", "seed", "platform", "cameras", "lights", "materials", "poses", "sensor"});
   if (root["format"].String() != kFormat) root["format"].Fail(std::string("'") + kFormat + "'");
   if (root["version"].Int() != kVersion) root["version"].Fail(std::to_string(kVersion));
   const std::string name = root.has("name") ? root["name"].String() : "scene";
@@ -267,8 +299,9 @@ Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
       if (m.has(part)) materials[part] = ReadMaterial(m[part]);
   }
   PosePlan plan = ReadPosePlan(root["poses"]);
+  const SensorOptions sensor = root.has("sensor") ? ReadSensor(root["sensor"]) : SensorOptions{};
   Scene scene{.name = name, .seed = seed, .platform = platform, .cameras = cameras, .lights = lights,
-              .materials = materials, .pose_plan = plan};
+              .materials = materials, .pose_plan = plan, .sensor = sensor};
   if (const auto error = ValidateScene(scene)) root.Find(error->field).Fail(error->expected, error->got);
   try {
     ResolvePosePlan(scene.platform, scene.pose_plan, scene.seed);
@@ -394,6 +427,25 @@ std::string SceneToYaml(const Scene& scene) {
     out << YAML::Key << "texture" << YAML::Value << m.texture;
     out << YAML::EndMap;
   }
+  out << YAML::EndMap;
+
+  const SensorOptions& so = scene.sensor;
+  out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "enabled" << YAML::Value << (so.enabled ? "true" : "false");
+  out << YAML::Key << "exposure_photons" << YAML::Value << Num(so.exposure_photons);
+  out << YAML::Key << "quantum_efficiency" << YAML::Value << Num(so.quantum_efficiency);
+  out << YAML::Key << "full_well_e" << YAML::Value << Num(so.full_well_e);
+  out << YAML::Key << "dark_noise_e" << YAML::Value << Num(so.dark_noise_e);
+  out << YAML::Key << "dsnu_e" << YAML::Value << Num(so.dsnu_e);
+  out << YAML::Key << "prnu" << YAML::Value << Num(so.prnu);
+  out << YAML::Key << "gain_dn_per_e" << YAML::Value << Num(so.gain_dn_per_e);
+  out << YAML::Key << "black_level_dn" << YAML::Value << Num(so.black_level_dn);
+  out << YAML::Key << "bits" << YAML::Value << so.bits;
+  out << YAML::Key << "gamma" << YAML::Value << Num(so.gamma);
+  out << YAML::Key << "vignetting" << YAML::Value << Num(so.vignetting);
+  out << YAML::Key << "defocus_sigma_px" << YAML::Value << Num(so.defocus_sigma_px);
+  out << YAML::Key << "exposures_averaged" << YAML::Value << so.exposures_averaged;
+  out << YAML::Key << "noise" << YAML::Value << (so.noise ? "true" : "false");
   out << YAML::EndMap;
 
   const PosePlan& p = scene.pose_plan;

@@ -12,6 +12,7 @@ add_executable(sgcal_tests
   perturbation_test.cc
   pose_plan_test.cc
   random_test.cc
+  render_geometry_test.cc
   scene_yaml_test.cc)
 sgcal_target_defaults(sgcal_tests)
 target_link_libraries(sgcal_tests PRIVATE sgcal_pipeline GTest::gtest_main)

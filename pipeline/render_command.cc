@@ -1,0 +1,85 @@
+#include "pipeline/render_command.h"
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "pipeline/log.h"
+#include "render/dataset.h"
+#include "scenes/default_scene.h"
+#include "scenes/scene_yaml.h"
+
+namespace sgcal {
+namespace {
+
+struct RenderArgs {
+  std::string scene_file;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::string shading = "photoreal";
+  std::string backend = "osmesa";
+  int shots = 1;
+  int samples = 16;
+  std::string format = "png";
+  bool exr = false, depth = false, masks = false;
+  int threads = 2;
+  double encoder_noise_um = 0.0;
+};
+
+void RunRender(const RenderArgs& a) {
+  Scene scene = a.scene_file.empty() ? DefaultScene() : LoadSceneFile(a.scene_file);
+  if (a.seed) scene.seed = *a.seed;
+  DatasetOptions o;
+  o.render.shading = ParseShading(a.shading);
+  o.render.backend = ParseGlBackend(a.backend);
+  o.render.samples_per_pixel = a.samples;
+  o.render.depth = a.depth;
+  o.render.masks = a.masks;
+  o.shots = a.shots;
+  o.image_format = a.format;
+  o.exr = a.exr;
+  o.threads = a.threads;
+  o.encoder_noise_m = a.encoder_noise_um * 1e-6;
+  LogInfo("rendering scene '{}' ({} cameras, pose plan {}, seed {}) into {}", scene.name, scene.cameras.size(),
+          ToString(scene.pose_plan.kind), scene.seed, a.out);
+  const DatasetSummary s = WriteDataset(scene, o, a.out, [](int done, int total) {
+    if (GetLogLevel() >= LogLevel::kInfo) {
+      std::fprintf(stderr, "\rsgcal: rendered %d/%d frames", done, total);
+      if (done == total) std::fputc('\n', stderr);
+    }
+  });
+  std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Render the scene's pose plan for each camera placement: images, exact truth JSON per frame, manifest.json and "
+      "the resolved scene.yaml in --out. The same scene and seed give the same bytes.");
+  cmd->add_option("--scene", a->scene_file, "Scene file (YAML); default: the built-in scene 'deltalab'");
+  cmd->add_option("--out", a->out, "Output folder (created; an existing sgcal dataset there is replaced)")->required();
+  cmd->add_option("--seed", a->seed, "Seed for the pose plan and all noise (default: the scene's)");
+  cmd->add_option("--shading", a->shading, "photoreal (default) or flat (constant values, no lighting, no noise)")
+      ->check(CLI::IsMember({"photoreal", "flat"}));
+  cmd->add_option("--backend", a->backend, "OpenGL backend: osmesa (default) or egl (surfaceless)")
+      ->check(CLI::IsMember({"osmesa", "egl"}));
+  cmd->add_option("--shots", a->shots, "Images per pose and placement, each with its own noise (default 1)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--samples", a->samples, "Samples per pixel for antialiasing (default 16)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--format", a->format, "Image format: png (default) or tiff")->check(CLI::IsMember({"png", "tiff"}));
+  cmd->add_flag("--exr", a->exr, "Also write the linear luminance as 32-bit float EXR (K and pose in its header)");
+  cmd->add_flag("--depth", a->depth, "Also write depth (metres along the camera z axis) as EXR");
+  cmd->add_flag("--masks", a->masks, "Also write per-leg instance masks (PNG, value = leg index 1..6, 0 elsewhere)");
+  cmd->add_option("--threads", a->threads, "Worker threads for the sensor model and encoding (default 2)")
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--encoder-noise-um", a->encoder_noise_um,
+                  "Uniform noise on the encoder readings, half-width in micrometres (default 0)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->callback([a] { RunRender(*a); });
+}
+
+}  // namespace sgcal

@@ -1,0 +1,225 @@
+#include "render/dataset.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <deque>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "render/ground_truth.h"
+#include "render/image_io.h"
+#include "render/sensor_model.h"
+#include "scenes/errors.h"
+#include "scenes/kinematics.h"
+#include "scenes/random.h"
+#include "scenes/scene_yaml.h"
+
+namespace sgcal {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr std::uint64_t kEncoderStream = 0x454e434f44455200ULL;  // "ENCODER"
+
+nlohmann::json SensorToJson(const SensorOptions& s) {
+  return {{"enabled", s.enabled},
+          {"exposure_photons", s.exposure_photons},
+          {"quantum_efficiency", s.quantum_efficiency},
+          {"full_well_e", s.full_well_e},
+          {"dark_noise_e", s.dark_noise_e},
+          {"dsnu_e", s.dsnu_e},
+          {"prnu", s.prnu},
+          {"gain_dn_per_e", s.gain_dn_per_e},
+          {"black_level_dn", s.black_level_dn},
+          {"bits", s.bits},
+          {"gamma", s.gamma},
+          {"vignetting", s.vignetting},
+          {"defocus_sigma_px", s.defocus_sigma_px},
+          {"exposures_averaged", s.exposures_averaged},
+          {"noise", s.noise}};
+}
+
+// Removes a folder tree on scope exit unless released.
+struct StagingGuard {
+  fs::path path;
+  bool keep = false;
+  ~StagingGuard() {
+    if (!keep) {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  }
+};
+
+}  // namespace
+
+std::string DatasetOptions::Validate() const {
+  const std::string r = render.Validate();
+  if (!r.empty()) return r;
+  if (shots < 1 || shots > 1000) return fmt::format("shots: expected 1..1000, got {}", shots);
+  if (image_format != "png" && image_format != "tiff")
+    return fmt::format("image_format: expected png or tiff, got '{}'", image_format);
+  if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
+  if (!(encoder_noise_m >= 0.0 && encoder_noise_m < 0.01))
+    return fmt::format("encoder_noise_m: expected in [0, 0.01), got {}", encoder_noise_m);
+  return "";
+}
+
+std::string DatasetSummary::BriefReport() const {
+  return fmt::format("{} frames in {:.1f} s ({:.0f} ms per frame), {}/{} legs in view; renderer {}", frames, seconds,
+                     frames ? 1e3 * seconds / frames : 0.0, legs_in_view, legs_total, renderer);
+}
+
+DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, const std::string& out_dir,
+                            const std::function<void(int, int)>& progress) {
+  const std::string invalid = options.Validate();
+  if (!invalid.empty()) throw InputError("render options: " + invalid);
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw InputError(fmt::format("--out {}: exists and is not a folder", out_dir));
+  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !fs::exists(out / "manifest.json", ec))
+    throw InputError(fmt::format("--out {}: a non-empty folder that is not an sgcal dataset (no manifest.json); "
+                                 "refusing to replace it",
+                                 out_dir));
+  const fs::path parent = out.parent_path();
+  if (!fs::is_directory(parent, ec))
+    throw InputError(fmt::format("--out {}: the parent folder {} does not exist", out_dir, parent.string()));
+  StagingGuard staging{parent / fmt::format(".{}.sgcal-staging-{}", out.filename().string(), getpid())};
+  fs::remove_all(staging.path, ec);
+  if (!fs::create_directories(staging.path / "truth", ec) || ec)
+    throw InputError(fmt::format("--out {}: cannot write in {} ({})", out_dir, parent.string(),
+                                 ec ? ec.message() : "permission denied"));
+
+  // Resolve everything that can fail on input before the first frame.
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, scene.seed);
+  Renderer renderer(options.render);
+  const bool flat = options.render.shading == Shading::kFlat;
+  const bool sensor = !flat && scene.sensor.enabled;
+  const std::string ext = options.image_format == "png" ? ".png" : ".tif";
+  for (const Camera& cam : scene.cameras) {
+    fs::create_directories(staging.path / "images" / cam.name);
+    if (options.render.depth) fs::create_directories(staging.path / "depth" / cam.name);
+    if (options.render.masks) fs::create_directories(staging.path / "masks" / cam.name);
+    if (options.exr) fs::create_directories(staging.path / "exr" / cam.name);
+  }
+
+  DatasetSummary summary;
+  summary.renderer = renderer.context().renderer();
+  const int total = static_cast<int>(scene.cameras.size() * poses.size()) * options.shots;
+  nlohmann::json frames = nlohmann::json::array();
+  std::deque<std::future<void>> pending;  // sensor model + encoding, overlapped with rendering
+  auto drain = [&](size_t keep) {
+    while (pending.size() > keep) {
+      pending.front().get();  // rethrows a worker's error
+      pending.pop_front();
+    }
+  };
+  int done = 0;
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    const Camera& cam = scene.cameras[c];
+    for (size_t k = 0; k < poses.size(); ++k) {
+      RenderedImage image = renderer.Render(scene, cam, cam.intrinsics, poses[k]);
+      const LegState legs = InverseKinematics(scene.platform, poses[k]);
+      for (int shot = 0; shot < options.shots; ++shot) {
+        PerLeg<double> readings = legs.encoder_m;
+        if (options.encoder_noise_m > 0.0) {
+          Rng rng(scene.seed, kEncoderStream ^ Mix64(k * 1000 + static_cast<std::uint64_t>(shot)));
+          for (double& q : readings) q += rng.Uniform(-options.encoder_noise_m, options.encoder_noise_m);
+        }
+        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), shot, poses[k], readings);
+        for (const LegTruth& l : truth.legs) summary.legs_in_view += l.in_view;
+        summary.legs_total += 6;
+        const std::string image_rel = fmt::format("images/{}/p{:03d}_s{}{}", cam.name, k, shot, ext);
+        const std::string truth_rel = fmt::format("truth/{}.json", truth.id);
+        nlohmann::json entry = {{"id", truth.id}, {"image", image_rel}, {"truth", truth_rel}, {"camera", cam.name},
+                                {"camera_placement", c}, {"pose_index", k}, {"shot_index", shot}};
+        const int bits = flat || !sensor ? 16 : StoredBits(scene.sensor);
+        nlohmann::json truth_json = TruthToJson(truth);
+        truth_json["image"] = {{"path", image_rel}, {"bits", bits}, {"shading", ToString(options.render.shading)},
+                               {"samples_per_pixel", options.render.samples_per_pixel},
+                               {"backend", ToString(options.render.backend)}};
+        truth_json["sensor"] = sensor ? SensorToJson(scene.sensor) : nlohmann::json(nullptr);
+        if (flat) {
+          nlohmann::json values = nlohmann::json::object();
+          for (int m = 0; m < kNumMaterialSlots; ++m) values[MaterialParts()[static_cast<size_t>(m)]] = kFlatValues[m];
+          truth_json["image"]["flat_values"] = values;
+          truth_json["image"]["value_scale"] = 65535;
+        }
+        ImageMetadata meta;
+        meta.K = cam.intrinsics.K();
+        meta.T_camera_base = truth.T_camera_base.matrix();
+        meta.description = truth.id;
+        const std::string depth_rel = fmt::format("depth/{}/p{:03d}.exr", cam.name, k);
+        const std::string mask_rel = fmt::format("masks/{}/p{:03d}.png", cam.name, k);
+        const std::string exr_rel = fmt::format("exr/{}/p{:03d}.exr", cam.name, k);
+        if (shot == 0) {
+          if (options.render.depth) entry["depth"] = depth_rel;
+          if (options.render.masks) entry["mask"] = mask_rel;
+          if (options.exr) entry["exr"] = exr_rel;
+        }
+        frames.push_back(entry);
+        const std::uint64_t frame_key = (static_cast<std::uint64_t>(c) << 40) ^ (static_cast<std::uint64_t>(k) << 20) ^
+                                        static_cast<std::uint64_t>(shot);
+        const fs::path root = staging.path;
+        auto job = [=, &scene, &options, image = (shot + 1 == options.shots ? std::move(image) : image)]() {
+          std::vector<std::uint16_t> values;
+          int stored_bits = 16;
+          if (sensor) {
+            SensorImage s = ApplySensor(image.value, image.width, image.height, scene.sensor, scene.seed, frame_key,
+                                        1);
+            values = std::move(s.dn);
+            stored_bits = s.bits;
+          } else {
+            values.resize(image.value.size());
+            for (size_t i = 0; i < values.size(); ++i)
+              values[i] = static_cast<std::uint16_t>(std::lround(std::clamp(image.value[i], 0.0f, 1.0f) * 65535.0f));
+          }
+          WriteGrayImage((root / image_rel).string(), image.width, image.height, values, stored_bits, meta);
+          WriteTextFileAtomic((root / truth_rel).string(), truth_json.dump(2) + "\n");
+          if (shot == 0) {
+            if (options.render.depth) WriteFloatExr((root / depth_rel).string(), image.width, image.height, image.depth_m, meta);
+            if (options.render.masks) {
+              std::vector<std::uint16_t> m(image.mask.begin(), image.mask.end());
+              WriteGrayImage((root / mask_rel).string(), image.width, image.height, m, 8, meta);
+            }
+            if (options.exr) WriteFloatExr((root / exr_rel).string(), image.width, image.height, image.value, meta);
+          }
+        };
+        if (options.threads == 1) {
+          job();
+        } else {
+          pending.push_back(std::async(std::launch::async, job));
+          drain(static_cast<size_t>(options.threads));
+        }
+        ++done;
+        if (progress) progress(done, total);
+      }
+    }
+  }
+  drain(0);
+  WriteTextFileAtomic((staging.path / "scene.yaml").string(), SceneToYaml(scene));
+  const nlohmann::json manifest = {{"format", "sgcal-dataset"}, {"version", 1}, {"seed", scene.seed},
+                                   {"scene", "scene.yaml"},     {"frames", frames}};
+  WriteTextFileAtomic((staging.path / "manifest.json").string(), manifest.dump(2) + "\n");
+
+  // Swap the complete dataset in.
+  const fs::path old = parent / fmt::format(".{}.sgcal-old-{}", out.filename().string(), getpid());
+  if (fs::exists(out, ec)) {
+    fs::rename(out, old, ec);
+    if (ec) throw RunError(fmt::format("--out {}: cannot replace the old dataset ({})", out_dir, ec.message()));
+  }
+  fs::rename(staging.path, out, ec);
+  if (ec) throw RunError(fmt::format("--out {}: cannot move the dataset into place ({})", out_dir, ec.message()));
+  staging.keep = true;
+  fs::remove_all(old, ec);
+  summary.frames = done;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace sgcal

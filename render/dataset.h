@@ -1,0 +1,44 @@
+// A rendered dataset (conventions.md, "Rendered dataset"): for every camera
+// placement, every pose of the scene's plan and every shot, an image, its
+// exact truth JSON, optionally depth and leg masks and a linear EXR; then
+// manifest.json and the resolved scene (scene.yaml) beside it.
+//
+// Nothing half-written: everything goes to a staging folder beside OUT,
+// which replaces OUT only when the whole dataset is complete (a failed run
+// leaves OUT as it was). Every file inside is itself written atomically.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "render/renderer.h"
+
+namespace sgcal {
+
+struct DatasetOptions {
+  RenderOptions render;
+  int shots = 1;                 // images per pose and placement (shot_index 0..shots-1)
+  std::string image_format = "png";  // png | tiff
+  bool exr = false;              // also the linear luminance as 32-bit float EXR
+  int threads = 2;               // sensor + encoding workers; the bytes do not depend on it
+  double encoder_noise_m = 0.0;  // encoder readings = true + uniform noise in [-e, e]
+  std::string Validate() const;  // empty when usable
+};
+
+struct DatasetSummary {
+  int frames = 0;
+  int legs_in_view = 0;
+  int legs_total = 0;
+  double seconds = 0.0;
+  std::string renderer;
+  std::string BriefReport() const;
+};
+
+// Renders `scene` (its seed drives the pose plan and all noise) into out_dir.
+// Throws InputError for an unusable out_dir or options, RunError when
+// rendering fails; `progress(done, total)` is called after each frame.
+DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, const std::string& out_dir,
+                            const std::function<void(int, int)>& progress = {});
+
+}  // namespace sgcal

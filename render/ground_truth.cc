@@ -1,0 +1,229 @@
+#include "render/ground_truth.h"
+
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "render/scene_mesh.h"
+#include "scenes/kinematics.h"
+
+namespace sgcal {
+namespace {
+
+constexpr double kNoHit = std::numeric_limits<double>::infinity();
+
+// Smallest t in (0, t_max) where the ray t d (from the origin) meets the
+// finite cylinder [P0, P0 + L u] of radius R, side or caps; kNoHit otherwise.
+double RayCylinder(const Vec3& d, const Vec3& P0, const Vec3& u, double L, double R) {
+  const Vec3 w = -P0;
+  const double du = d.dot(u), wu = w.dot(u);
+  double best = kNoHit;
+  const Vec3 dxu = d.cross(u);
+  const double a = dxu.squaredNorm();
+  if (a > 1e-18) {
+    const double dist = w.dot(dxu) / std::sqrt(a);
+    if (std::abs(dist) <= R) {
+      const double b = d.dot(w) - du * wu;
+      const double root = std::sqrt(a * (R * R - dist * dist));
+      for (double t : {(-b - root) / a, (-b + root) / a}) {
+        const double s = t * du + wu;
+        if (t > 0.0 && s >= 0.0 && s <= L) best = std::min(best, t);
+      }
+    }
+  }
+  if (std::abs(du) > 1e-15) {
+    for (double sc : {0.0, L}) {
+      const double t = (sc - wu) / du;
+      if (t > 0.0 && (t * d - P0 - sc * u).squaredNorm() <= R * R) best = std::min(best, t);
+    }
+  }
+  return best;
+}
+
+double RaySphere(const Vec3& d, const Vec3& c, double R) {
+  const double b = d.dot(c), disc = b * b - (c.squaredNorm() - R * R);
+  if (disc < 0.0) return kNoHit;
+  const double t0 = b - std::sqrt(disc), t1 = b + std::sqrt(disc);
+  return t0 > 0.0 ? t0 : (t1 > 0.0 ? t1 : kNoHit);
+}
+
+struct Occluder {
+  enum Kind { kCylinder, kSphere } kind;
+  Vec3 p;      // cylinder start or sphere centre (camera frame)
+  Vec3 u;      // cylinder axis
+  double L = 0, R = 0;
+  int leg = 0;  // owning leg (1..6) or 0
+};
+
+// The same solids the renderer draws (scene_mesh.cc), in the camera frame.
+std::vector<Occluder> Occluders(const Platform& platform, const Iso3& T, const Iso3& T_camera_base) {
+  std::vector<Occluder> out;
+  const LegShape& leg = platform.leg();
+  const LegState legs = InverseKinematics(platform, T);
+  auto cyl = [&](const Vec3& from_base, const Vec3& to_base, double R, int id) {
+    const Vec3 a = T_camera_base * from_base, b = T_camera_base * to_base;
+    out.push_back({Occluder::kCylinder, a, (b - a).normalized(), (b - a).norm(), R, id});
+  };
+  for (int j = 0; j < 6; ++j) {
+    const auto k = static_cast<size_t>(j);
+    const Vec3& A = platform.A_in_base(j);
+    const Vec3& u = legs.u_in_base[k];
+    const double L = legs.length_m[k];
+    cyl(A + leg.section_start_m * u, A + leg.section_end_m * u, leg.radius_m, j + 1);
+    if (leg.section_start_m > 0.5 * leg.joint_radius_m)
+      cyl(A + 0.5 * leg.joint_radius_m * u, A + leg.section_start_m * u, 0.6 * leg.radius_m, j + 1);
+    if (L - 0.5 * leg.joint_radius_m > leg.section_end_m)
+      cyl(A + leg.section_end_m * u, A + (L - 0.5 * leg.joint_radius_m) * u, leg.rod_radius_m, j + 1);
+    out.push_back({Occluder::kSphere, T_camera_base * A, Vec3::Zero(), 0, leg.joint_radius_m, 0});
+    out.push_back({Occluder::kSphere, T_camera_base * (T * platform.B_in_effector(j)), Vec3::Zero(), 0,
+                   leg.joint_radius_m, 0});
+  }
+  const PlateShape& plates = platform.plates();
+  cyl(Vec3(0, 0, -leg.joint_radius_m - plates.base_thickness_m), Vec3(0, 0, -leg.joint_radius_m), plates.base_radius_m, 0);
+  cyl(T * Vec3(0, 0, leg.joint_radius_m), T * Vec3(0, 0, leg.joint_radius_m + plates.effector_thickness_m),
+      plates.effector_radius_m, 0);
+  return out;
+}
+
+}  // namespace
+
+FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_index, int shot_index,
+                             const Iso3& T_base_effector, const PerLeg<double>& encoder_readings_m,
+                             const VisibilityOptions& o) {
+  const Platform& p = scene.platform;
+  FrameTruth truth;
+  truth.camera_placement = camera_placement;
+  truth.pose_index = pose_index;
+  truth.shot_index = shot_index;
+  truth.camera = scene.cameras[static_cast<size_t>(camera_placement)];
+  truth.id = fmt::format("{}_p{:03d}_s{}", truth.camera.name, pose_index, shot_index);
+  truth.T_camera_base = truth.camera.T_camera_base();
+  truth.T_base_effector = T_base_effector;
+  truth.encoder_readings_m = encoder_readings_m;
+  const LegState legs = InverseKinematics(p, T_base_effector);
+  truth.leg_lengths_m = legs.length_m;
+  const std::vector<Occluder> occluders = Occluders(p, T_base_effector, truth.T_camera_base);
+  const PinholeIntrinsics& k = truth.camera.intrinsics;
+  const double R = p.leg().radius_m, s0 = p.leg().section_start_m, s1 = p.leg().section_end_m;
+  for (int j = 0; j < 6; ++j) {
+    LegTruth& leg = truth.legs[static_cast<size_t>(j)];
+    leg.index = j + 1;
+    leg.radius_m = R;
+    leg.A_camera = truth.T_camera_base * p.A_in_base(j);
+    leg.B_camera = truth.T_camera_base * (T_base_effector * p.B_in_effector(j));
+    leg.u_camera = truth.T_camera_base.linear() * legs.u_in_base[static_cast<size_t>(j)];
+    const auto image = ProjectLeg(k, leg.A_camera, leg.u_camera, R, s0, s1);
+    if (!image) {
+      leg.status = "behind_camera";
+      continue;
+    }
+    leg.projected = true;
+    leg.image = *image;
+    bool any_occluded = false, any_outside = false;
+    const double eps[2] = {+1.0, -1.0};
+    for (size_t i = 0; i < 2; ++i) {
+      int visible = 0;
+      const int n = o.samples_per_line;
+      for (int s = 0; s < n; ++s) {
+        const double along = s0 + (s1 - s0) * (s + 0.5) / n;
+        const Vec3 P = leg.A_camera + along * leg.u_camera - eps[i] * R * leg.image.h_camera[i];
+        if (!(P.z() > 0.0)) { any_outside = true; continue; }
+        const Vec2 px = k.Project(P);
+        const double m = o.image_margin_px;
+        if (!(px.x() >= m - 0.5 && px.x() <= k.width - 0.5 - m && px.y() >= m - 0.5 && px.y() <= k.height - 0.5 - m)) {
+          any_outside = true;
+          continue;
+        }
+        const double t_point = P.norm();
+        const Vec3 d = P / t_point;
+        bool hidden = false;
+        for (const Occluder& oc : occluders) {
+          if (oc.leg == leg.index) continue;  // a convex leg does not hide its own outline
+          const double t = oc.kind == Occluder::kCylinder ? RayCylinder(d, oc.p, oc.u, oc.L, oc.R) : RaySphere(d, oc.p, oc.R);
+          if (t < t_point * (1.0 - 1e-9)) {
+            hidden = true;
+            break;
+          }
+        }
+        if (hidden) any_occluded = true;
+        else ++visible;
+      }
+      leg.visible_fraction[i] = static_cast<double>(visible) / n;
+      leg.visible_length_px[i] = leg.visible_fraction[i] * (leg.image.segments_px[i][1] - leg.image.segments_px[i][0]).norm();
+    }
+    leg.in_view = true;
+    for (size_t i = 0; i < 2; ++i)
+      leg.in_view = leg.in_view && leg.visible_length_px[i] >= o.min_visible_px && leg.visible_fraction[i] >= o.min_visible_fraction;
+    leg.status = leg.in_view ? "ok" : (any_occluded && !any_outside ? "occluded" : any_outside ? "out_of_view" : "occluded");
+  }
+  return truth;
+}
+
+nlohmann::json MatrixToJson(const Eigen::Matrix4d& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
+  return rows;
+}
+
+nlohmann::json CameraToJson(const Camera& camera) {
+  const Eigen::Matrix3d K = camera.intrinsics.K();
+  nlohmann::json k = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) k.push_back({K(r, 0), K(r, 1), K(r, 2)});
+  const auto& d = camera.intrinsics.distortion;
+  return {{"name", camera.name},
+          {"K", k},
+          {"distortion", {d[0], d[1], d[2], d[3], d[4]}},
+          {"width", camera.intrinsics.width},
+          {"height", camera.intrinsics.height}};
+}
+
+nlohmann::json TruthToJson(const FrameTruth& t) {
+  nlohmann::json legs = nlohmann::json::array();
+  for (const LegTruth& l : t.legs) {
+    nlohmann::json leg = {{"index", l.index},
+                          {"radius", l.radius_m},
+                          {"A_camera", {l.A_camera.x(), l.A_camera.y(), l.A_camera.z()}},
+                          {"B_camera", {l.B_camera.x(), l.B_camera.y(), l.B_camera.z()}},
+                          {"u_camera", {l.u_camera.x(), l.u_camera.y(), l.u_camera.z()}},
+                          {"in_view", l.in_view},
+                          {"status", l.status}};
+    if (l.projected) {
+      nlohmann::json lines = nlohmann::json::array(), h = nlohmann::json::array(), segments = nlohmann::json::array();
+      for (size_t i = 0; i < 2; ++i) {
+        const auto& li = l.image.lines_px[i];
+        lines.push_back({li.x(), li.y(), li.z()});
+        const auto& hi = l.image.h_camera[i];
+        h.push_back({hi.x(), hi.y(), hi.z()});
+        const auto& s = l.image.segments_px[i];
+        segments.push_back({{s[0].x(), s[0].y()}, {s[1].x(), s[1].y()}});
+      }
+      leg["lines_px"] = lines;
+      leg["h_camera"] = h;
+      leg["segments_px"] = segments;
+      leg["visible_fraction"] = {l.visible_fraction[0], l.visible_fraction[1]};
+      leg["visible_length_px"] = {l.visible_length_px[0], l.visible_length_px[1]};
+    } else {
+      leg["lines_px"] = nullptr;
+      leg["h_camera"] = nullptr;
+      leg["segments_px"] = nullptr;
+    }
+    legs.push_back(leg);
+  }
+  std::vector<double> q(t.encoder_readings_m.begin(), t.encoder_readings_m.end());
+  std::vector<double> L(t.leg_lengths_m.begin(), t.leg_lengths_m.end());
+  return {{"format", "sgcal-truth"},
+          {"version", 1},
+          {"id", t.id},
+          {"camera", CameraToJson(t.camera)},
+          {"camera_placement", t.camera_placement},
+          {"pose_index", t.pose_index},
+          {"shot_index", t.shot_index},
+          {"T_camera_base", MatrixToJson(t.T_camera_base.matrix())},
+          {"T_base_effector", MatrixToJson(t.T_base_effector.matrix())},
+          {"encoder_readings", q},
+          {"leg_lengths", L},
+          {"legs", legs}};
+}
+
+}  // namespace sgcal

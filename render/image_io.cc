@@ -1,0 +1,122 @@
+#include "render/image_io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include "scenes/errors.h"
+
+namespace sgcal {
+namespace {
+
+namespace fs = std::filesystem;
+namespace oiio = OIIO;
+
+std::string TempPath(const std::string& path) {
+  const fs::path p(path);
+  return (p.parent_path() / fmt::format(".{}.tmp-{}{}", p.stem().string(), getpid(), p.extension().string())).string();
+}
+
+void Commit(const std::string& tmp, const std::string& path) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("{}: cannot write ({})", path, ec.message()));
+  }
+}
+
+void Write(const std::string& path, const oiio::ImageSpec& spec, const void* data) {
+  const std::string tmp = TempPath(path);
+  auto out = oiio::ImageOutput::create(path);  // the format from the real extension
+  if (!out) throw RunError(fmt::format("{}: no image writer for this extension ({})", path, oiio::geterror()));
+  if (!out->open(tmp, spec) || !out->write_image(spec.format, data) || !out->close()) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("{}: cannot write the image ({})", path, why));
+  }
+  Commit(tmp, path);
+}
+
+void AddMetadata(oiio::ImageSpec& spec, const ImageMetadata& m) {
+  float K[9], T[16];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K[3 * r + c] = static_cast<float>(m.K(r, c));
+  // OpenImageIO matrices are row-vector convention (p' = p M): store the transpose.
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T[4 * r + c] = static_cast<float>(m.T_camera_base(c, r));
+  spec.attribute("sgcal:K", oiio::TypeMatrix33, K);
+  spec.attribute("worldToCamera", oiio::TypeMatrix44, T);
+  if (!m.description.empty()) spec.attribute("ImageDescription", m.description);
+  spec.attribute("Software", "sgcal");
+}
+
+}  // namespace
+
+void WriteGrayImage(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values, int bits,
+                    const ImageMetadata& metadata) {
+  SGCAL_CHECK(values.size() == static_cast<size_t>(width) * static_cast<size_t>(height), "image size mismatch");
+  if (bits <= 8) {
+    std::vector<std::uint8_t> v8(values.size());
+    for (size_t i = 0; i < values.size(); ++i) v8[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(values[i], 255));
+    oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT8);
+    spec.attribute("oiio:BitsPerSample", bits);
+    spec.attribute("ImageDescription", metadata.description);
+    spec.attribute("Software", "sgcal");
+    Write(path, spec, v8.data());
+  } else {
+    oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT16);
+    spec.attribute("ImageDescription", metadata.description);
+    spec.attribute("Software", "sgcal");
+    Write(path, spec, values.data());
+  }
+}
+
+void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,
+                   const ImageMetadata& metadata) {
+  oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::FLOAT);
+  spec.channelnames = {"Y"};
+  spec.attribute("compression", "zip");
+  AddMetadata(spec, metadata);
+  Write(path, spec, values.data());
+}
+
+GrayImage ReadGrayImage(const std::string& path) {
+  auto in = oiio::ImageInput::open(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  const oiio::ImageSpec& spec = in->spec();
+  GrayImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.bits = spec.format == oiio::TypeDesc::UINT8 ? 8 : 16;
+  img.values.resize(static_cast<size_t>(img.width) * static_cast<size_t>(img.height));
+  if (!in->read_image(0, 0, 0, 1, oiio::TypeDesc::UINT16, img.values.data()))
+    throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
+  if (img.bits == 8)
+    for (auto& v : img.values) v = static_cast<std::uint16_t>(v / 257);  // OIIO rescales 8-bit to the 16-bit range
+  return img;
+}
+
+void WriteTextFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = TempPath(path);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw RunError(fmt::format("{}: cannot write", path));
+    }
+  }
+  Commit(tmp, path);
+}
+
+}  // namespace sgcal

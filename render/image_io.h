@@ -1,0 +1,38 @@
+// Image and text files, written atomically (a temporary file in the same
+// folder, then a rename), through OpenImageIO.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sgcal {
+
+struct ImageMetadata {
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  Eigen::Matrix4d T_camera_base = Eigen::Matrix4d::Identity();
+  std::string description;  // e.g. the frame id
+};
+
+// One-channel integer image; the format follows the extension (.png, .tif/.tiff).
+// bits <= 8 is stored as 8-bit, anything else as 16-bit (values as given).
+void WriteGrayImage(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values, int bits,
+                    const ImageMetadata& metadata);
+
+// One-channel 32-bit float EXR with K ("sgcal:K") and the camera pose
+// ("worldToCamera", the base frame being the world) in its header.
+void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,
+                   const ImageMetadata& metadata);
+
+// Reads a one-channel (or the first channel of a) 8/16-bit image.
+struct GrayImage {
+  int width = 0, height = 0, bits = 8;
+  std::vector<std::uint16_t> values;
+};
+GrayImage ReadGrayImage(const std::string& path);  // throws InputError naming the file
+
+void WriteTextFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace sgcal

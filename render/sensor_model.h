@@ -1,0 +1,37 @@
+// The camera sensor model (parameters and equations in scenes/sensor.h):
+// defocus PSF and vignetting on the radiance, then per exposure photon shot
+// noise, dark noise, fixed-pattern PRNU/DSNU, full-well clipping, gain,
+// response curve and quantisation; N exposures averaged.
+//
+// Random numbers come from CounterHash keyed on (seed, frame key, exposure,
+// pixel) with our own samplers, so an image is the same bytes on every
+// machine and for any number of threads.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "scenes/sensor.h"
+
+namespace sgcal {
+
+struct SensorImage {
+  int width = 0, height = 0;
+  int bits = 8;                      // bit depth of `dn`'s values
+  std::vector<std::uint16_t> dn;     // row-major, v down
+};
+
+// `luminance` is the renderer's output (row-major, width x height).
+// `threads` only splits the work; the result does not depend on it.
+SensorImage ApplySensor(const std::vector<float>& luminance, int width, int height, const SensorOptions& options,
+                        std::uint64_t seed, std::uint64_t frame_key, int threads = 1);
+
+// Bit depth of the stored image: the sensor's, or 16 when several exposures
+// are averaged (the mean is kept to 1/2^(16-bits) DN instead of rounding it away).
+int StoredBits(const SensorOptions& options);
+
+// Poisson sample with mean `mean` from uniform bits (inversion for small means,
+// a normal approximation with the exact mean and variance above 64).
+double PoissonFromBits(double mean, std::uint64_t bits_a, std::uint64_t bits_b);
+
+}  // namespace sgcal
