@@ -79,9 +79,9 @@ LineStats MeasureOutline(const RenderedImage& img, const LegTruth& leg, int i) {
       for (int cc = c0 - 2; cc <= c1 + 2 && alone; ++cc) {
         const int u = by_rows ? cc : f, v = by_rows ? f : cc;
         if (u < 0 || v < 0 || u >= img.width || v >= img.height) continue;
-        const size_t i = static_cast<size_t>(v) * static_cast<size_t>(img.width) + static_cast<size_t>(u);
-        const int m = img.mask[i];
-        alone = (m == 0 || m == leg.index) && (img.material[i] == bg_material || img.material[i] == kLegBody);
+        const size_t at_px = static_cast<size_t>(v) * static_cast<size_t>(img.width) + static_cast<size_t>(u);
+        const int m = img.mask[at_px];
+        alone = (m == 0 || m == leg.index) && (img.material[at_px] == bg_material || img.material[at_px] == kLegBody);
       }
     if (!alone) continue;
     if (std::abs(px(in_a) - leg_value) > 1e-6f || std::abs(px(in_b) - leg_value) > 1e-6f) continue;
