@@ -42,7 +42,7 @@ cameras:
 lights:
   - {type: point, position_m: [0.6, -0.4, 1.2], color_rgb: [1.0, 0.97, 0.92], intensity: 4}
   - {type: area, position_m: [-0.5, 0.5, 1.5], direction: [0.3, -0.3, -1.0], size_m: [0.6, 0.6], color_rgb: [0.9, 0.95, 1.0], intensity: 6}
-  - {type: environment, color_rgb: [1, 1, 1], intensity: 0.15}
+  - {type: environment, color_rgb: [1, 1, 1], intensity: 1.0}
 
 materials:   # metallic-roughness PBR, linear RGB
   leg_body:       {base_color_rgb: [0.80, 0.80, 0.82], metallic: 0.9, roughness: 0.35, texture: brushed}
@@ -51,7 +51,7 @@ materials:   # metallic-roughness PBR, linear RGB
   base_plate:     {base_color_rgb: [0.12, 0.12, 0.13], metallic: 0.0, roughness: 0.60, texture: noise}
   effector_plate: {base_color_rgb: [0.10, 0.22, 0.55], metallic: 0.0, roughness: 0.45, texture: none}
   floor:          {base_color_rgb: [0.45, 0.45, 0.43], metallic: 0.0, roughness: 0.85, texture: checker}
-  background:     {base_color_rgb: [0.30, 0.31, 0.33], metallic: 0.0, roughness: 1.0, texture: none}
+  background:     {base_color_rgb: [0.25, 0.25, 0.27], metallic: 0.0, roughness: 1.0, texture: none}   # a dark backdrop
 
 # The paper's pose plan (section 4.3.2): 15 poses with extreme leg lengths.
 poses:

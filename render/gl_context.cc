@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 
 #include "scenes/errors.h"
 
@@ -20,6 +22,13 @@ void* OsmesaGetProc(const char* name) { return g_osmesa_get_proc(name); }
 void* (*g_egl_get_proc)(const char*) = nullptr;
 void* EglGetProc(const char* name) { return g_egl_get_proc(name); }
 
+// The library to open: the environment variable's value when set (for systems
+// with other sonames, and for tests), else the default.
+std::string LibraryName(const char* variable, const char* fallback) {
+  const char* v = std::getenv(variable);
+  return v && *v ? v : fallback;
+}
+
 template <typename F>
 F Sym(void* lib, const char* name) {
   return reinterpret_cast<F>(dlsym(lib, name));
@@ -28,11 +37,11 @@ F Sym(void* lib, const char* name) {
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext() : GlContext(GlBackend::kOsmesa) {
-    lib_ = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
-    if (!lib_) lib_ = dlopen("libOSMesa.so", RTLD_NOW | RTLD_LOCAL);
+    const std::string name = LibraryName("SGCAL_OSMESA_LIBRARY", "libOSMesa.so.8");
+    lib_ = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!lib_)
-      throw RunError("render backend 'osmesa' is not available: cannot load libOSMesa (install libosmesa6; "
-                     "Mesa 25.1 and later no longer ship OSMesa, use --backend egl)");
+      throw RunError("render backend 'osmesa' is not available: cannot load " + name +
+                     " (install libosmesa6; Mesa 25.1 and later no longer ship OSMesa: use --backend egl)");
     auto create = Sym<OSMesaContext (*)(const int*, OSMesaContext)>(lib_, "OSMesaCreateContextAttribs");
     make_current_ = Sym<GLboolean (*)(OSMesaContext, void*, GLenum, GLsizei, GLsizei)>(lib_, "OSMesaMakeCurrent");
     destroy_ = Sym<void (*)(OSMesaContext)>(lib_, "OSMesaDestroyContext");
@@ -64,8 +73,10 @@ class OsmesaContext final : public GlContext {
 class EglContext final : public GlContext {
  public:
   EglContext() : GlContext(GlBackend::kEgl) {
-    lib_ = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
-    if (!lib_) throw RunError("render backend 'egl' is not available: cannot load libEGL.so.1 (install libegl1 and libegl-mesa0)");
+    const std::string name = LibraryName("SGCAL_EGL_LIBRARY", "libEGL.so.1");
+    lib_ = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!lib_)
+      throw RunError("render backend 'egl' is not available: cannot load " + name + " (install libegl1 and libegl-mesa0)");
     g_egl_get_proc = Sym<void* (*)(const char*)>(lib_, "eglGetProcAddress");
     auto get_platform_display = g_egl_get_proc ? reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
                                                      g_egl_get_proc("eglGetPlatformDisplayEXT"))

@@ -56,6 +56,9 @@ void AddMetadata(oiio::ImageSpec& spec, const ImageMetadata& m) {
   spec.attribute("worldToCamera", oiio::TypeMatrix44, T);
   if (!m.description.empty()) spec.attribute("ImageDescription", m.description);
   spec.attribute("Software", "sgcal");
+  // A fixed capture date: OpenImageIO would stamp the current time, and the
+  // same scene and seed must give the same bytes.
+  spec.attribute("DateTime", "2000:01:01 00:00:00");
 }
 
 }  // namespace

@@ -78,15 +78,16 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
         const double mu_e = o.quantum_efficiency * mu_p * (1.0 + prnu);
         double sum = 0.0;
         for (int x = 0; x < o.exposures_averaged; ++x) {
-          double e = mu_e;
+          // Collected charge (photo-electrons and dark signal) saturates at the full well; the
+          // temporal dark (read) noise is added on readout, around the black level.
+          double e = mu_e, read = 0.0;
           if (o.noise) {
             const std::uint64_t stream = Mix64(kShotStream ^ (frame_key * 1024 + static_cast<std::uint64_t>(x)));
-            e = PoissonFromBits(mu_e, CounterHash(seed, stream, 4 * pixel), CounterHash(seed, stream, 4 * pixel + 1)) +
-                o.dark_noise_e * NormalFromBits(CounterHash(seed, stream, 4 * pixel + 2), CounterHash(seed, stream, 4 * pixel + 3)) +
-                dsnu;
+            e = PoissonFromBits(mu_e, CounterHash(seed, stream, 4 * pixel), CounterHash(seed, stream, 4 * pixel + 1)) + dsnu;
+            read = o.dark_noise_e * NormalFromBits(CounterHash(seed, stream, 4 * pixel + 2), CounterHash(seed, stream, 4 * pixel + 3));
           }
           e = std::clamp(e, 0.0, o.full_well_e);
-          double y = o.gain_dn_per_e * e + o.black_level_dn;
+          double y = o.gain_dn_per_e * (e + read) + o.black_level_dn;
           if (o.gamma != 1.0) y = y_max * std::pow(std::clamp(y / y_max, 0.0, 1.0), 1.0 / o.gamma);
           sum += std::clamp(std::round(y), 0.0, y_max);
         }

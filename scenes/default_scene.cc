@@ -80,7 +80,7 @@ Scene DefaultScene() {
                          .color_rgb = {0.9, 0.95, 1.0}, .intensity = 6.0});
   lights.push_back(Light{.type = Light::Type::kEnvironment, .position_in_base = {0, 0, 0},
                          .direction_in_base = {0, 0, -1}, .width_m = 0, .height_m = 0,
-                         .color_rgb = {1.0, 1.0, 1.0}, .intensity = 0.15});
+                         .color_rgb = {1.0, 1.0, 1.0}, .intensity = 1.0});
 
   std::map<std::string, Material> materials = {
       {"leg_body", {.base_color_rgb = {0.80, 0.80, 0.82}, .metallic = 0.9, .roughness = 0.35, .texture = "brushed"}},
@@ -89,7 +89,7 @@ Scene DefaultScene() {
       {"base_plate", {.base_color_rgb = {0.12, 0.12, 0.13}, .metallic = 0.0, .roughness = 0.60, .texture = "noise"}},
       {"effector_plate", {.base_color_rgb = {0.10, 0.22, 0.55}, .metallic = 0.0, .roughness = 0.45, .texture = "none"}},
       {"floor", {.base_color_rgb = {0.45, 0.45, 0.43}, .metallic = 0.0, .roughness = 0.85, .texture = "checker"}},
-      {"background", {.base_color_rgb = {0.30, 0.31, 0.33}, .metallic = 0.0, .roughness = 1.0, .texture = "none"}},
+      {"background", {.base_color_rgb = {0.25, 0.25, 0.27}, .metallic = 0.0, .roughness = 1.0, .texture = "none"}},
   };
 
   PosePlan plan;

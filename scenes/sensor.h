@@ -2,8 +2,8 @@
 //
 // Linear EMVA 1288 model for one pixel and one exposure:
 //   photons      mu_p = exposure_photons * V(r) * Y   (Y: scene luminance, V: vignetting)
-//   electrons    e    = Poisson(qe * mu_p * (1 + PRNU)) + N(0, dark_noise_e) + DSNU, <= full_well_e
-//   digital      y    = clip(round(response(gain * e + black_level)), 0, 2^bits - 1)
+//   electrons    e    = min(Poisson(qe * mu_p * (1 + PRNU)) + DSNU, full_well_e)
+//   digital      y    = clip(round(response(gain * (e + N(0, dark_noise_e)) + black_level)), 0, 2^bits - 1)
 // so, away from clipping, mean y = gain (qe mu_p) + black_level and temporal
 // variance = gain^2 (dark_noise_e^2 + qe mu_p) + 1/12 (quantisation).
 // PRNU and DSNU are fixed patterns (the same in every frame of a dataset).

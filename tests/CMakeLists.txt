@@ -12,8 +12,10 @@ add_executable(sgcal_tests
   perturbation_test.cc
   pose_plan_test.cc
   random_test.cc
+  render_dataset_test.cc
   render_geometry_test.cc
-  scene_yaml_test.cc)
+  scene_yaml_test.cc
+  sensor_model_test.cc)
 sgcal_target_defaults(sgcal_tests)
 target_link_libraries(sgcal_tests PRIVATE sgcal_pipeline GTest::gtest_main)
 target_compile_definitions(sgcal_tests PRIVATE SGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
