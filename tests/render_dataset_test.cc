@@ -212,8 +212,9 @@ TEST(GroundTruthTest, LegLeavingTheImageIsNotInView) {
   for (const LegTruth& l : t.legs) out += !l.in_view && l.status == "out_of_view";
   EXPECT_GE(out, 1);
   // The default placements see their observed legs.
-  const FrameTruth d = ComputeFrameTruth(DefaultScene(), 0, 0, 0, home, InverseKinematics(scene.platform, home).encoder_m);
-  for (int leg : DefaultScene().cameras[0].observed_legs) EXPECT_TRUE(d.legs[static_cast<size_t>(leg - 1)].in_view);
+  const Scene standard = DefaultScene();
+  const FrameTruth d = ComputeFrameTruth(standard, 0, 0, 0, home, InverseKinematics(scene.platform, home).encoder_m);
+  for (int leg : standard.cameras[0].observed_legs) EXPECT_TRUE(d.legs[static_cast<size_t>(leg - 1)].in_view);
 }
 
 }  // namespace
