@@ -21,6 +21,7 @@ struct RenderArgs {
   std::string backend = "osmesa";
   int shots = 1;
   int samples = 16;
+  int msaa = 1;
   std::string format = "png";
   bool exr = false, depth = false, masks = false;
   int threads = 2;
@@ -34,6 +35,7 @@ void RunRender(const RenderArgs& a) {
   o.render.shading = ParseShading(a.shading);
   o.render.backend = ParseGlBackend(a.backend);
   o.render.samples_per_pixel = a.samples;
+  o.render.msaa_samples = a.msaa;
   o.render.depth = a.depth;
   o.render.masks = a.masks;
   o.shots = a.shots;
@@ -70,6 +72,9 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--shots", a->shots, "Images per pose and placement, each with its own noise (default 1)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--samples", a->samples, "Samples per pixel for antialiasing (default 16)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--msaa", a->msaa,
+                  "MSAA samples per pass: 1 (default, exact stratified sampling) or 4 (faster photoreal, coarser edges)")
+      ->check(CLI::IsMember({1, 4}));
   cmd->add_option("--format", a->format, "Image format: png (default) or tiff")->check(CLI::IsMember({"png", "tiff"}));
   cmd->add_flag("--exr", a->exr, "Also write the linear luminance as 32-bit float EXR (K and pose in its header)");
   cmd->add_flag("--depth", a->depth, "Also write depth (metres along the camera z axis) as EXR");

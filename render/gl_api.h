@@ -76,7 +76,15 @@ namespace sgcal {
   X(PFNGLUNIFORM1IVPROC, Uniform1iv)                                              \
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                  \
   X(PFNGLUNIFORMMATRIX3FVPROC, UniformMatrix3fv)                                  \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                              \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                                  \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                                  \
+  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)                            \
+  X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample)      \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)                    \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                                    \
+  X(PFNGLGETMULTISAMPLEFVPROC, GetMultisamplefv)                                  \
+  X(PFNGLMINSAMPLESHADINGPROC, MinSampleShading)
 
 struct GlFunctions {
 #define SGCAL_GL_MEMBER(type, name) type name = nullptr;

@@ -111,6 +111,10 @@ Shading ParseShading(const std::string& name) {
 std::string RenderOptions::Validate() const {
   if (samples_per_pixel < 1 || samples_per_pixel > 4096)
     return fmt::format("samples_per_pixel: expected 1..4096, got {}", samples_per_pixel);
+  if (msaa_samples != 1 && msaa_samples != 4) return fmt::format("msaa_samples: expected 1 or 4, got {}", msaa_samples);
+  if (samples_per_pixel % msaa_samples != 0)
+    return fmt::format("samples_per_pixel: expected a multiple of msaa_samples ({}), got {}", msaa_samples,
+                       samples_per_pixel);
   if (shadow_map_size < 64 || shadow_map_size > 8192)
     return fmt::format("shadow_map_size: expected 64..8192, got {}", shadow_map_size);
   if (mesh.body_segments < 16) return fmt::format("mesh.body_segments: expected >= 16, got {}", mesh.body_segments);
@@ -129,11 +133,26 @@ std::vector<Eigen::Vector2d> SupersamplingOffsets(int n) {
   return s;
 }
 
+std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int m) {
+  std::vector<Eigen::Vector2d> s;
+  const double step = 1.0 / (static_cast<double>(m) * passes);
+  for (int k = 0; k < passes; ++k) {
+    // y: the pass index bit-reversed within the passes (a permutation), for a 2D spread.
+    int rev = 0, bits = 0;
+    while ((1 << bits) < passes) ++bits;
+    for (int b = 0; b < bits; ++b) rev |= ((k >> b) & 1) << (bits - 1 - b);
+    const int ky = (1 << bits) == passes ? rev : (k * 7 + 3) % passes;
+    s.emplace_back((k - 0.5 * (passes - 1)) * step, (ky - 0.5 * (passes - 1)) * step);
+  }
+  return s;
+}
+
 struct Renderer::Gl {
   GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
   GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
   int width = 0, height = 0;
   GLuint pass_color = 0, pass_depth = 0, pass_fbo = 0, accum_color = 0, accum_fbo = 0, info_color = 0, info_fbo = 0;
+  GLuint ms_color = 0, ms_depth = 0, ms_fbo = 0;  // MSAA pass target, resolved into pass_color
   GLuint shadow_depth[kMaxLights] = {}, shadow_fbo[kMaxLights] = {};
 };
 
@@ -201,6 +220,25 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     g.pass_fbo = MakeFramebuffer(gl, g.pass_color, g.pass_depth);
     g.info_color = MakeTexture(gl, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H);
     g.info_fbo = MakeFramebuffer(gl, g.info_color, g.pass_depth);
+    if (options_.msaa_samples > 1) {
+      if (g.ms_fbo) {
+        gl.DeleteFramebuffers(1, &g.ms_fbo);
+        const GLuint rbs[2] = {g.ms_color, g.ms_depth};
+        gl.DeleteRenderbuffers(2, rbs);
+      }
+      gl.GenRenderbuffers(1, &g.ms_color);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, g.ms_color);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options_.msaa_samples, GL_R32F, W, H);
+      gl.GenRenderbuffers(1, &g.ms_depth);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, g.ms_depth);
+      gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, options_.msaa_samples, GL_DEPTH_COMPONENT32F, W, H);
+      gl.GenFramebuffers(1, &g.ms_fbo);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, g.ms_fbo);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, g.ms_color);
+      gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, g.ms_depth);
+      if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+        throw RunError("renderer: multisample framebuffer incomplete");
+    }
     g.accum_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
     g.accum_fbo = MakeFramebuffer(gl, g.accum_color, 0);
     g.width = W;
@@ -331,6 +369,9 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     SetMatrix(gl, cyl, "u_projection", P);
     gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(k.fx), static_cast<float>(k.fy),
                  static_cast<float>(cx), static_cast<float>(cy));
+    // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
+    gl.Enable(GL_SAMPLE_SHADING);
+    gl.MinSampleShading(1.0f);
     for (const CylinderImpostor& c : mesh.cylinders) {
       gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
                    static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
@@ -340,16 +381,20 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
       gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
       gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
     }
+    gl.Disable(GL_SAMPLE_SHADING);
   };
 
-  const std::vector<Eigen::Vector2d> offsets = SupersamplingOffsets(options_.samples_per_pixel);
+  const bool msaa = options_.msaa_samples > 1;
+  const std::vector<Eigen::Vector2d> offsets =
+      msaa ? MsaaPassOffsets(options_.samples_per_pixel / options_.msaa_samples, options_.msaa_samples)
+           : SupersamplingOffsets(options_.samples_per_pixel);
   gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
   gl.Viewport(0, 0, W, H);
   gl.ClearColor(0, 0, 0, 0);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   const float weight = 1.0f / static_cast<float>(offsets.size());
   for (size_t s = 0; s < offsets.size(); ++s) {
-    gl.BindFramebuffer(GL_FRAMEBUFFER, g.pass_fbo);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, msaa ? g.ms_fbo : g.pass_fbo);
     gl.Viewport(0, 0, W, H);
     gl.ClearColor(background, background, background, 1.0f);
     gl.ClearDepth(1.0);
@@ -374,6 +419,11 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     }
     // Shift the principal point by -s: pixel i then samples the image at i + s.
     draw_scene(mode, k.cx - offsets[s].x(), k.cy - offsets[s].y());
+    if (msaa) {  // resolve: the mean of the pass's samples
+      gl.BindFramebuffer(GL_READ_FRAMEBUFFER, g.ms_fbo);
+      gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, g.pass_fbo);
+      gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
     // Add this pass into the accumulation buffer.
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
     gl.Disable(GL_DEPTH_TEST);

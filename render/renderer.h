@@ -8,12 +8,17 @@
 // so GL's pixel centres (i + 0.5 in window coordinates) are sgcal's integer
 // pixels, and rows are flipped on read-back to put v down.
 //
-// Antialiasing is supersampling by accumulation: each of N passes shifts the
-// principal point by a sub-pixel offset s_k (a Hammersley set: x and y
-// projections both stratified in N), renders point-sampled, and the passes
-// are averaged in 32-bit float. A pixel's value is then the mean of N point
-// samples of the scene inside it: in flat shading exactly
-// background + coverage_N x (part - background), coverage_N the sampled coverage.
+// Antialiasing is supersampling by accumulation: each of P passes shifts the
+// principal point by a sub-pixel offset, renders, and the passes are averaged
+// in 32-bit float. By default (M = 1) there are P = N passes, point-sampled at
+// a Hammersley set (x and y projections both stratified in N strata). With
+// msaa_samples M = 4 each pass also uses 4-sample MSAA (the analytic
+// cylinders are ray-cast per sample) and P = N / 4: about 1.5x faster in
+// photoreal shading, but the N samples are then 4 translates of the MSAA
+// pattern, whose projections are less uniform (flat-edge RMS at N = 64:
+// 0.09 px instead of 0.019 px). A pixel's value is the mean of its N point
+// samples: in flat shading exactly background + coverage_N x (part -
+// background), coverage_N the sampled coverage.
 #pragma once
 
 #include <memory>
@@ -35,7 +40,8 @@ inline constexpr float kFlatValues[kNumMaterialSlots] = {1.0f, 0.75f, 0.6f, 0.35
 
 struct RenderOptions {
   Shading shading = Shading::kPhotoreal;
-  int samples_per_pixel = 16;   // accumulation passes (>= 1)
+  int samples_per_pixel = 16;   // N (>= 1)
+  int msaa_samples = 1;         // M: MSAA samples per pass, 1 or 4 (4 needs N a multiple of 4)
   GlBackend backend = GlBackend::kOsmesa;
   int shadow_map_size = 2048;
   bool depth = false;           // also render camera z (m) per pixel
@@ -56,6 +62,12 @@ struct RenderedImage {
 
 // The sub-pixel offsets of the N accumulation passes, each in [-0.5, 0.5).
 std::vector<Eigen::Vector2d> SupersamplingOffsets(int n);
+
+// Pass offsets for P passes of M-sample MSAA (the standard pattern, x and y
+// stratified in M): x offsets (k - (P - 1) / 2) / (M P), y offsets a
+// permutation of them, so that the M P samples have stratified x and y
+// projections and their mean at the pixel centre.
+std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int msaa_samples);
 
 class Renderer {
  public:

@@ -138,8 +138,9 @@ void main() { Emit(v_p_camera, v_n_camera, v_p_base, v_tex, v_material, v_leg); 
 )";
 
 // Ray casting of a finite cylinder (start A, unit axis u, length L, radius R)
-// from the camera centre through this sample. The sample's ray comes from
-// gl_FragCoord and K (u_intrinsics = fx, fy, cx', cy' with this pass's
+// from the camera centre through this sample; using gl_SamplePosition makes
+// the shader run once per MSAA sample. The sample's ray comes from the
+// pixel, the sample position and K (u_intrinsics = fx, fy, cx', cy' with this pass's
 // sub-pixel shift), not from interpolated positions. With w = -A, the ray
 // t d meets the infinite cylinder where a t^2 + 2 b t + c = 0, a = 1 - (d.u)^2,
 // b = d.w - (d.u)(w.u), c = |w|^2 - (w.u)^2 - R^2; its discriminant equals
@@ -157,8 +158,9 @@ uniform float u_image_height;
 uniform mat4 u_projection;
 uniform vec3 u_t_base_camera;
 void main() {
-  float ui = gl_FragCoord.x - 0.5;
-  float vi = u_image_height - gl_FragCoord.y - 0.5;
+  vec2 window = floor(gl_FragCoord.xy) + gl_SamplePosition;
+  float ui = window.x - 0.5;
+  float vi = u_image_height - window.y - 0.5;
   vec3 d = normalize(vec3((ui - u_intrinsics.z) / u_intrinsics.x, (vi - u_intrinsics.w) / u_intrinsics.y, 1.0));
   vec3 A = u_cyl_start, u = u_cyl_axis;
   float R = u_cyl_radius, L = u_cyl_length;
