@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "render/distortion.h"
 #include "render/ground_truth.h"
 #include "render/image_io.h"
 #include "render/sensor_model.h"
@@ -122,8 +123,22 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   int done = 0;
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
+    const bool distorted = cam.intrinsics.has_distortion();
+    const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
     for (size_t k = 0; k < poses.size(); ++k) {
-      RenderedImage image = renderer.Render(scene, cam, cam.intrinsics, poses[k]);
+      RenderedImage image = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
+      if (distorted) {  // resample the wide undistorted render into the distorted image
+        image.value = Remap(remap, image.value, false);
+        if (!image.depth_m.empty()) image.depth_m = Remap(remap, image.depth_m, true);
+        if (!image.mask.empty()) {
+          const std::vector<float> m = Remap(remap, std::vector<float>(image.mask.begin(), image.mask.end()), true);
+          image.mask.assign(m.size(), 0);
+          for (size_t i = 0; i < m.size(); ++i) image.mask[i] = static_cast<std::uint8_t>(std::lround(m[i]));
+          image.material.clear();
+        }
+        image.width = cam.intrinsics.width;
+        image.height = cam.intrinsics.height;
+      }
       const LegState legs = InverseKinematics(scene.platform, poses[k]);
       for (int shot = 0; shot < options.shots; ++shot) {
         PerLeg<double> readings = legs.encoder_m;

@@ -71,11 +71,13 @@ void WriteGrayImage(const std::string& path, int width, int height, const std::v
     for (size_t i = 0; i < values.size(); ++i) v8[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(values[i], 255));
     oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT8);
     spec.attribute("oiio:BitsPerSample", bits);
+    spec.attribute("png:compressionLevel", 3);  // zlib level: 3 is ~3x faster than the default 6, ~5 % larger
     spec.attribute("ImageDescription", metadata.description);
     spec.attribute("Software", "sgcal");
     Write(path, spec, v8.data());
   } else {
     oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT16);
+    spec.attribute("png:compressionLevel", 3);
     spec.attribute("ImageDescription", metadata.description);
     spec.attribute("Software", "sgcal");
     Write(path, spec, values.data());

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(sgcal_tests
   camera_test.cc
   cylinder_axis_test.cc
+  distortion_test.cc
   evaluation_test.cc
   geometry_test.cc
   identification_test.cc

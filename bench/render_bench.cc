@@ -1,0 +1,68 @@
+// Time per 1024x768 frame of the default scene: flat and photoreal at the
+// default 16 samples per pixel, the sensor model alone, and a whole frame
+// with its PNG (render + sensor + encode + write).
+//   build/bin/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <filesystem>
+
+#include <benchmark/benchmark.h>
+
+#include "render/image_io.h"
+#include "render/renderer.h"
+#include "render/sensor_model.h"
+#include "scenes/default_scene.h"
+
+namespace sgcal {
+namespace {
+
+const Scene& TheScene() {
+  static const Scene s = DefaultScene();
+  return s;
+}
+
+void RenderFrame(benchmark::State& state, Shading shading, int msaa) {
+  RenderOptions o;
+  o.shading = shading;
+  o.msaa_samples = msaa;
+  Renderer r(o);
+  const Scene& s = TheScene();
+  for (auto _ : state) {
+    RenderedImage img = r.Render(s, s.cameras[0], s.cameras[0].intrinsics, s.platform.T_base_effector_home());
+    benchmark::DoNotOptimize(img.value.data());
+  }
+}
+void BM_RenderFlat16(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 1); }
+void BM_RenderPhotoreal16(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1); }
+void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 4); }
+BENCHMARK(BM_RenderFlat16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotoreal16)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotoreal16Msaa4)->Unit(benchmark::kMillisecond);
+
+void BM_SensorModel(benchmark::State& state) {
+  std::vector<float> Y(1024 * 768);
+  for (size_t i = 0; i < Y.size(); ++i) Y[i] = 0.3f + 0.4f * static_cast<float>(i % 1024) / 1024.0f;
+  std::uint64_t key = 0;
+  for (auto _ : state) {
+    SensorImage img = ApplySensor(Y, 1024, 768, TheScene().sensor, 1, key++, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(img.dn.data());
+  }
+}
+BENCHMARK(BM_SensorModel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PhotorealFrameWithPng(benchmark::State& state) {
+  Renderer r(RenderOptions{});
+  const Scene& s = TheScene();
+  const std::string path = (std::filesystem::temp_directory_path() / "sgcal_render_bench.png").string();
+  std::uint64_t key = 0;
+  for (auto _ : state) {
+    RenderedImage img = r.Render(s, s.cameras[0], s.cameras[0].intrinsics, s.platform.T_base_effector_home());
+    SensorImage dn = ApplySensor(img.value, img.width, img.height, s.sensor, 1, key++, 2);
+    WriteGrayImage(path, dn.width, dn.height, dn.dn, dn.bits, ImageMetadata{});
+  }
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_PhotorealFrameWithPng)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace sgcal
+
+BENCHMARK_MAIN();
