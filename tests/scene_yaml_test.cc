@@ -1,5 +1,6 @@
 #include "scenes/scene_yaml.h"
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -141,7 +142,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"section longer than the leg", "observed_section_m: [0.030, 0.220]", "observed_section_m: [0.030, 0.290]",
                 "field 'platform.leg.observed_section_m' (line 11): expected an end below the shortest leg length"},
         BadCase{"degenerate look-at", "target_m: [0, 0, 0.15]", "target_m: [0.75, 0.0, 0.20]",
-                "field 'cameras[0].placement.look_at' (line 16): expected an eye distinct from the target"}));
+                "field 'cameras[0].placement.look_at' (line 16): expected an eye distinct from the target"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      std::string name;
+      for (const char* c = info.param.what; *c; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+      return name;
+    });
 
 TEST(SceneYamlTest, DefaultSceneIsThePapersSetUp) {
   const Scene s = DefaultScene();
