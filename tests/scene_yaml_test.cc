@@ -143,9 +143,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "field 'platform.leg.observed_section_m' (line 11): expected an end below the shortest leg length"},
         BadCase{"degenerate look-at", "target_m: [0, 0, 0.15]", "target_m: [0.75, 0.0, 0.20]",
                 "field 'cameras[0].placement.look_at' (line 16): expected an eye distinct from the target"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
+    [](const ::testing::TestParamInfo<BadCase>& param_info) {
       std::string name;
-      for (const char* c = info.param.what; *c; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+      for (const char* c = param_info.param.what; *c; ++c) name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
       return name;
     });
 
