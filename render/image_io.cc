@@ -109,6 +109,26 @@ GrayImage ReadGrayImage(const std::string& path) {
   return img;
 }
 
+FloatImage ReadFloatExr(const std::string& path) {
+  auto in = oiio::ImageInput::open(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  const oiio::ImageSpec& spec = in->spec();
+  FloatImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.values.resize(static_cast<size_t>(img.width) * static_cast<size_t>(img.height));
+  if (!in->read_image(0, 0, 0, 1, oiio::TypeDesc::FLOAT, img.values.data()))
+    throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
+  float K[9], T[16];
+  if (!spec.getattribute("sgcal:K", oiio::TypeMatrix33, K) || !spec.getattribute("worldToCamera", oiio::TypeMatrix44, T))
+    throw InputError(fmt::format("{}: field 'sgcal:K' / 'worldToCamera': expected in the EXR header, got none", path));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) img.metadata.K(r, c) = static_cast<double>(K[3 * r + c]);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) img.metadata.T_camera_base(c, r) = static_cast<double>(T[4 * r + c]);
+  return img;
+}
+
 void WriteTextFileAtomic(const std::string& path, const std::string& content) {
   const std::string tmp = TempPath(path);
   {

@@ -33,6 +33,15 @@ struct GrayImage {
 };
 GrayImage ReadGrayImage(const std::string& path);  // throws InputError naming the file
 
+// K and T_camera_base from an EXR header written by WriteFloatExr, with the
+// pixels; throws InputError naming the file when they are missing.
+struct FloatImage {
+  int width = 0, height = 0;
+  std::vector<float> values;
+  ImageMetadata metadata;
+};
+FloatImage ReadFloatExr(const std::string& path);
+
 void WriteTextFileAtomic(const std::string& path, const std::string& content);
 
 }  // namespace sgcal

@@ -37,6 +37,7 @@ add_test(NAME cli.validate_directory COMMAND ${CLI_TEST} 2 "not a regular file" 
 add_test(NAME cli.render_flat COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q render --shading flat --samples 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat)
 add_test(NAME cli.render_bad_backend COMMAND ${CLI_TEST} 2 "--backend" -- ${SGCAL_BIN} render --backend vulkan --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
 add_test(NAME cli.render_out_not_a_folder COMMAND ${CLI_TEST} 2 "exists and is not a folder" -- ${SGCAL_BIN} render --shading flat --out ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+add_test(NAME cli.render_out_not_writable COMMAND ${CLI_TEST} 2 "cannot write in /proc" -- ${SGCAL_BIN} render --shading flat --out /proc/sgcal-render-test)
 add_test(NAME cli.render_bad_scene COMMAND ${CLI_TEST} 2 "expected [q_min, q_max] with q_min < q_max" -- ${SGCAL_BIN} render --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/stroke_reversed.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
 file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
 foreach(bad ${BAD_SCENES})

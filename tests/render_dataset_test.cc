@@ -149,6 +149,44 @@ TEST_F(RenderDatasetTest, ManifestAndTruthFollowTheConventions) {
   ExpectSameTree(dir_ / "ds", dir_ / "again");
 }
 
+TEST_F(RenderDatasetTest, TiffExrDepthAndMasksCarryWhatTheySay) {
+  const Scene scene = SmallScene();
+  DatasetOptions o;
+  o.render.samples_per_pixel = 4;
+  o.image_format = "tiff";
+  o.exr = true;
+  o.render.depth = true;
+  o.render.masks = true;
+  WriteDataset(scene, o, (dir_ / "ds").string());
+  const auto manifest = nlohmann::json::parse(ReadAll(dir_ / "ds/manifest.json"));
+  const auto& f = manifest["frames"][0];
+  const GrayImage tif = ReadGrayImage((dir_ / "ds" / f["image"].get<std::string>()).string());
+  EXPECT_EQ(tif.width, 256);
+  EXPECT_EQ(tif.bits, 8);
+  // EXR headers: K and the camera pose.
+  const FloatImage exr = ReadFloatExr((dir_ / "ds" / f["exr"].get<std::string>()).string());
+  const FloatImage depth = ReadFloatExr((dir_ / "ds" / f["depth"].get<std::string>()).string());
+  const Camera& cam = scene.cameras[0];
+  EXPECT_NEAR((exr.metadata.K - cam.intrinsics.K()).norm(), 0.0, 1e-4);
+  EXPECT_NEAR((exr.metadata.T_camera_base - cam.T_camera_base().matrix()).norm(), 0.0, 1e-6);
+  // Depth is camera z: at a leg's axis point it is that point's z minus at most R.
+  const GrayImage mask = ReadGrayImage((dir_ / "ds" / f["mask"].get<std::string>()).string());
+  const auto t = nlohmann::json::parse(ReadAll(dir_ / "ds" / f["truth"].get<std::string>()));
+  int checked = 0;
+  for (const auto& leg : t["legs"]) {
+    const Vec3 A(leg["A_camera"][0], leg["A_camera"][1], leg["A_camera"][2]);
+    const Vec3 u(leg["u_camera"][0], leg["u_camera"][1], leg["u_camera"][2]);
+    const Vec3 M = A + 0.12 * u;
+    const Vec2 px = cam.intrinsics.Project(M);
+    const size_t i = static_cast<size_t>(std::lround(px.y())) * 256 + static_cast<size_t>(std::lround(px.x()));
+    if (mask.values[i] != leg["index"].get<int>()) continue;  // hidden by a leg in front
+    EXPECT_LE(depth.values[i], M.z() + 1e-4);
+    EXPECT_GE(depth.values[i], M.z() - scene.platform.leg().radius_m - 2e-3);
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 TEST_F(RenderDatasetTest, BadOutputFoldersAreRefusedAndNothingIsHalfWritten) {
   const Scene scene = SmallScene();
   DatasetOptions o;
