@@ -92,7 +92,8 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
   float a2 = a * a;
   float k = (rough + 1.0) * (rough + 1.0) / 8.0;
   vec3 color = vec3(0.0);
-  for (int i = 0; i < u_num_lights; ++i) {
+  for (int i = 0; i < 4; ++i) {
+    if (i >= u_num_lights) break;
     vec3 Ld = u_light_pos[i] - p_camera;
     float d2 = dot(Ld, Ld);
     vec3 L = Ld / sqrt(d2);
@@ -102,9 +103,12 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     if (u_light_type[i] == 1) power *= max(dot(u_light_normal[i], -L), 0.0);
     vec3 H = normalize(L + V);
     float nh = max(dot(N, H), 0.0);
-    float D = a2 / (PI * pow(nh * nh * (a2 - 1.0) + 1.0, 2.0));
+    float den = nh * nh * (a2 - 1.0) + 1.0;
+    float D = a2 / (PI * den * den);
     float G = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
-    vec3 F = F0 + (1.0 - F0) * pow(1.0 - max(dot(V, H), 0.0), 5.0);
+    float f1 = 1.0 - max(dot(V, H), 0.0);
+    float f2 = f1 * f1;
+    vec3 F = F0 + (1.0 - F0) * (f2 * f2 * f1);
     vec3 spec = D * G * F / (4.0 * nv * nl);
     vec3 kd = (1.0 - F) * (1.0 - metallic);
     color += (kd * albedo / PI + spec) * power * nl * Shadow(i, p_base);
