@@ -9,6 +9,8 @@ add_executable(sgcal_tests
   geometry_test.cc
   identification_test.cc
   kinematics_test.cc
+  line_fit_test.cc
+  leg_detector_test.cc
   leg_projection_test.cc
   perturbation_test.cc
   pose_plan_test.cc
@@ -16,7 +18,8 @@ add_executable(sgcal_tests
   render_dataset_test.cc
   render_geometry_test.cc
   scene_yaml_test.cc
-  sensor_model_test.cc)
+  sensor_model_test.cc
+  subpixel_edges_test.cc)
 sgcal_target_defaults(sgcal_tests)
 target_link_libraries(sgcal_tests PRIVATE sgcal_pipeline GTest::gtest_main)
 target_compile_definitions(sgcal_tests PRIVATE SGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

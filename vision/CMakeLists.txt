@@ -1,3 +1,4 @@
-add_library(sgcal_vision cylinder_axis.cc)
+add_library(sgcal_vision cylinder_axis.cc leg_detector.cc line_fit.cc subpixel_edges.cc)
 sgcal_target_defaults(sgcal_vision)
-target_link_libraries(sgcal_vision PUBLIC sgcal_render)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_link_libraries(sgcal_vision PUBLIC sgcal_render opencv_core PRIVATE opencv_imgproc)

@@ -1,0 +1,92 @@
+#include "vision/leg_detector.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "scenes/errors.h"
+
+namespace sgcal {
+
+const char* ToString(DetectorKind kind) { return kind == DetectorKind::kPixelLeastSquares ? "baseline" : "devernay"; }
+
+DetectorKind ParseDetectorKind(const std::string& name) {
+  if (name == "baseline") return DetectorKind::kPixelLeastSquares;
+  if (name == "devernay") return DetectorKind::kDevernayTls;
+  throw InputError("--detector: expected baseline or devernay, got '" + name + "'");
+}
+
+std::string DetectorOptions::Validate() const {
+  const std::string e = edges.Validate();
+  if (!e.empty()) return e;
+  if (!(band_px > 0.0)) return fmt::format("band_px: expected > 0, got {}", band_px);
+  if (!(end_margin_px >= 0.0)) return fmt::format("end_margin_px: expected >= 0, got {}", end_margin_px);
+  if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
+  if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
+  return "";
+}
+
+std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
+                                       const std::vector<PredictedLeg>& legs, double radius_m,
+                                       const DetectorOptions& o) {
+  const std::string invalid = o.Validate();
+  if (!invalid.empty()) throw InputError("detector options: " + invalid);
+  EdgeOptions edge_options = o.edges;
+  edge_options.subpixel = o.kind == DetectorKind::kDevernayTls;
+  LineFitOptions fit_options = o.fit;
+  fit_options.least_squares = o.kind == DetectorKind::kPixelLeastSquares;
+  fit_options.robust = o.kind == DetectorKind::kDevernayTls;
+  const std::vector<EdgePoint> edges = DetectEdges(image, edge_options);
+  const double cos_max = std::cos(o.max_angle_deg * M_PI / 180.0);
+  const Eigen::Matrix3d Kt = k.K().transpose();
+  std::vector<LegObservation> out;
+  for (const PredictedLeg& leg : legs) {
+    LegObservation obs;
+    obs.index = leg.index;
+    bool ok = true;
+    for (size_t i = 0; i < 2 && ok; ++i) {
+      const Eigen::Vector3d& pred = leg.lines_px[i];
+      const Vec2 n(pred.x(), pred.y());
+      const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+      const Vec2 dir = (s1 - s0).normalized();
+      const double len = (s1 - s0).norm();
+      std::vector<Vec2> points;
+      for (const EdgePoint& e : edges) {
+        const double dist = pred.x() * e.p_px.x() + pred.y() * e.p_px.y() + pred.z();
+        if (std::abs(dist) > o.band_px) continue;
+        const double along = dir.dot(e.p_px - s0);
+        if (along < o.end_margin_px || along > len - o.end_margin_px) continue;
+        if (std::abs(e.gradient.dot(n)) < cos_max) continue;
+        points.push_back(e.p_px);
+      }
+      if (static_cast<int>(points.size()) < o.min_points) {
+        obs.status = "not_found";
+        ok = false;
+        break;
+      }
+      fit_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + i;
+      const auto fit = FitLine(points, fit_options);
+      if (!fit || fit->points < o.min_points) {
+        obs.status = "not_found";
+        ok = false;
+        break;
+      }
+      LineFit f = *fit;
+      // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
+      const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
+      const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
+      const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
+      if (pred_side * fit_side < 0.0) f.line = -f.line;
+      obs.lines[i] = f;
+      obs.h_camera[i] = (Kt * f.line).normalized();
+    }
+    if (ok) {
+      obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);
+      obs.status = obs.axis ? "ok" : "not_found";
+    }
+    out.push_back(obs);
+  }
+  return out;
+}
+
+}  // namespace sgcal

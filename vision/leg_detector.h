@@ -1,0 +1,58 @@
+// Leg outlines and axes from one image (paper sections 3.1 and 4.2).
+//
+// For each leg the a priori model predicts its two outline lines (pixels) and
+// the segments the observed section draws on them. Edge points are searched
+// in a band of `band_px` around each predicted line, between the predicted
+// segment's ends less `end_margin_px`, with a gradient within `max_angle_deg`
+// of the predicted normal; a robust line is fitted; the line is oriented as
+// conventions.md (the leg on the side of the other outline has the sign the
+// prediction gives it), h_i = normalize(K^T l_i), and the axis follows from
+// eq. 4-5 (cylinder_axis.h).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "vision/cylinder_axis.h"
+#include "vision/line_fit.h"
+
+namespace sgcal {
+
+enum class DetectorKind {
+  kPixelLeastSquares,  // the paper's baseline: pixel Canny edges, least-squares line
+  kDevernayTls,        // Canny/Devernay sub-pixel edges, robust total least squares
+};
+const char* ToString(DetectorKind kind);
+DetectorKind ParseDetectorKind(const std::string& name);  // "baseline" or "devernay"; InputError otherwise
+
+struct DetectorOptions {
+  DetectorKind kind = DetectorKind::kDevernayTls;
+  EdgeOptions edges;
+  LineFitOptions fit;
+  double band_px = 6.0;
+  double end_margin_px = 6.0;
+  double max_angle_deg = 20.0;
+  int min_points = 30;
+  std::string Validate() const;
+};
+
+struct PredictedLeg {
+  int index = 0;  // 1..6
+  std::array<Eigen::Vector3d, 2> lines_px;
+  std::array<std::array<Vec2, 2>, 2> segments_px;
+};
+
+struct LegObservation {
+  int index = 0;
+  std::string status = "not_found";  // "ok" or why not
+  std::array<LineFit, 2> lines;      // oriented as conventions.md
+  std::array<Vec3, 2> h_camera;
+  std::optional<CylinderAxis> axis;
+};
+
+std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,
+                                       const std::vector<PredictedLeg>& legs, double radius_m,
+                                       const DetectorOptions& options);
+
+}  // namespace sgcal
