@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "pipeline/log.h"
+#include "pipeline/detect_command.h"
 #include "pipeline/render_command.h"
 #include "pipeline/scene_command.h"
 #include "scenes/errors.h"
@@ -32,6 +33,7 @@ int RunCli(int argc, char** argv) {
   app.parse_complete_callback([&] { SetLogLevel(quiet ? LogLevel::kQuiet : verbose ? LogLevel::kDebug : LogLevel::kInfo); });
   AddSceneCommand(app);
   AddRenderCommand(app);
+  AddDetectCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -84,6 +84,13 @@ void WriteGrayImage(const std::string& path, int width, int height, const std::v
   }
 }
 
+void WriteRgbImage(const std::string& path, int width, int height, const std::uint8_t* rgb) {
+  oiio::ImageSpec spec(width, height, 3, oiio::TypeDesc::UINT8);
+  spec.attribute("png:compressionLevel", 3);
+  spec.attribute("Software", "sgcal");
+  Write(path, spec, rgb);
+}
+
 void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,
                    const ImageMetadata& metadata) {
   oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::FLOAT);

@@ -21,6 +21,9 @@ struct ImageMetadata {
 void WriteGrayImage(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values, int bits,
                     const ImageMetadata& metadata);
 
+// Three-channel 8-bit RGB (PNG by the extension), e.g. overlays.
+void WriteRgbImage(const std::string& path, int width, int height, const std::uint8_t* rgb);
+
 // One-channel 32-bit float EXR with K ("sgcal:K") and the camera pose
 // ("worldToCamera", the base frame being the world) in its header.
 void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,

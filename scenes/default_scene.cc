@@ -89,7 +89,7 @@ Scene DefaultScene() {
       {"base_plate", {.base_color_rgb = {0.12, 0.12, 0.13}, .metallic = 0.0, .roughness = 0.60, .texture = "noise"}},
       {"effector_plate", {.base_color_rgb = {0.10, 0.22, 0.55}, .metallic = 0.0, .roughness = 0.45, .texture = "none"}},
       {"floor", {.base_color_rgb = {0.45, 0.45, 0.43}, .metallic = 0.0, .roughness = 0.85, .texture = "checker"}},
-      {"background", {.base_color_rgb = {0.25, 0.25, 0.27}, .metallic = 0.0, .roughness = 1.0, .texture = "none"}},
+      {"background", {.base_color_rgb = {0.06, 0.06, 0.065}, .metallic = 0.0, .roughness = 1.0, .texture = "none"}},
   };
 
   PosePlan plan;

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(sgcal_tests
   camera_test.cc
   cylinder_axis_test.cc
+  detect_test.cc
   distortion_test.cc
   evaluation_test.cc
   geometry_test.cc
@@ -42,6 +43,9 @@ add_test(NAME cli.render_bad_backend COMMAND ${CLI_TEST} 2 "--backend" -- ${SGCA
 add_test(NAME cli.render_out_not_a_folder COMMAND ${CLI_TEST} 2 "exists and is not a folder" -- ${SGCAL_BIN} render --shading flat --out ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 add_test(NAME cli.render_out_not_writable COMMAND ${CLI_TEST} 2 "cannot write in /proc" -- ${SGCAL_BIN} render --shading flat --out /proc/sgcal-render-test)
 add_test(NAME cli.render_bad_scene COMMAND ${CLI_TEST} 2 "expected [q_min, q_max] with q_min < q_max" -- ${SGCAL_BIN} render --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/stroke_reversed.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
+add_test(NAME cli.detect_missing_dataset COMMAND ${CLI_TEST} 2 "manifest.json: cannot open" -- ${SGCAL_BIN} detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/no-such-dataset --out ${CMAKE_CURRENT_BINARY_DIR}/obs.json)
+add_test(NAME cli.detect_flat COMMAND ${CLI_TEST} 0 "180/180 legs measured" -- ${SGCAL_BIN} -q detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_obs.json)
+set_tests_properties(cli.detect_flat PROPERTIES DEPENDS cli.render_flat)
 file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
 foreach(bad ${BAD_SCENES})
   get_filename_component(name ${bad} NAME_WE)

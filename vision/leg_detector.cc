@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
 
 #include "scenes/errors.h"
 
@@ -36,7 +37,17 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   LineFitOptions fit_options = o.fit;
   fit_options.least_squares = o.kind == DetectorKind::kPixelLeastSquares;
   fit_options.robust = o.kind == DetectorKind::kDevernayTls;
-  const std::vector<EdgePoint> edges = DetectEdges(image, edge_options);
+  std::vector<EdgePoint> edges = DetectEdges(image, edge_options);
+  if (k.has_distortion() && !edges.empty()) {
+    // Lines are straight in the ideal pinhole image: undistort the edge points.
+    std::vector<cv::Point2f> distorted, ideal;
+    for (const EdgePoint& e : edges) distorted.emplace_back(static_cast<float>(e.p_px.x()), static_cast<float>(e.p_px.y()));
+    const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+    const std::vector<double> D(k.distortion.begin(), k.distortion.end());
+    cv::undistortPoints(distorted, ideal, K, D, cv::noArray(), K,
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+    for (size_t i = 0; i < edges.size(); ++i) edges[i].p_px = Vec2(ideal[i].x, ideal[i].y);
+  }
   const double cos_max = std::cos(o.max_angle_deg * M_PI / 180.0);
   const Eigen::Matrix3d Kt = k.K().transpose();
   std::vector<LegObservation> out;
@@ -78,6 +89,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
       if (pred_side * fit_side < 0.0) f.line = -f.line;
       obs.lines[i] = f;
+      obs.edge_points[i] = std::move(points);
       obs.h_camera[i] = (Kt * f.line).normalized();
     }
     if (ok) {

@@ -7,10 +7,13 @@
 // of the predicted normal; a robust line is fitted; the line is oriented as
 // conventions.md (the leg on the side of the other outline has the sign the
 // prediction gives it), h_i = normalize(K^T l_i), and the axis follows from
-// eq. 4-5 (cylinder_axis.h).
+// eq. 4-5 (cylinder_axis.h). With lens distortion the edge points are
+// undistorted (cv::undistortPoints) before the band test and the fit, so lines
+// and predictions live in the ideal pinhole image.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +52,7 @@ struct LegObservation {
   std::array<LineFit, 2> lines;      // oriented as conventions.md
   std::array<Vec3, 2> h_camera;
   std::optional<CylinderAxis> axis;
+  std::array<std::vector<Vec2>, 2> edge_points;  // the points each line was fitted to (ideal image)
 };
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,

@@ -26,8 +26,8 @@ struct EdgePoint {
 
 struct EdgeOptions {
   double sigma_px = 1.0;        // Gaussian smoothing before the gradient
-  double low_threshold = 10.0;  // Canny hysteresis on |g| of the smoothed image, grey levels per pixel
-  double high_threshold = 30.0;
+  double low_threshold = 5.0;   // Canny hysteresis on |g| of the smoothed image, grey levels per pixel
+  double high_threshold = 15.0;
   bool subpixel = true;         // false: pixel centres (the paper's baseline)
   std::string Validate() const;
 };

@@ -1,0 +1,47 @@
+#include "pipeline/detect_command.h"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "pipeline/detect.h"
+#include "pipeline/log.h"
+
+namespace sgcal {
+namespace {
+
+struct DetectArgs {
+  std::string dataset, out, scene, detector = "devernay", overlay;
+};
+
+void RunDetect(const DetectArgs& a) {
+  DetectorOptions o;
+  o.kind = ParseDetectorKind(a.detector);
+  LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
+  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, [](int done, int total) {
+    if (GetLogLevel() >= LogLevel::kInfo) {
+      std::fprintf(stderr, "\rsgcal: detected %d/%d frames", done, total);
+      if (done == total) std::fputc('\n', stderr);
+    }
+  });
+  std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
+}
+
+}  // namespace
+
+void AddDetectCommand(CLI::App& app) {
+  auto a = std::make_shared<DetectArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "detect",
+      "Detect every observed leg's outline lines and axis in a dataset's images (observations JSON); the a priori "
+      "model (--scene, else the dataset's scene.yaml) and the encoder readings predict where to look.");
+  cmd->add_option("--dataset", a->dataset, "Dataset folder (with manifest.json)")->required();
+  cmd->add_option("--out", a->out, "Observations file to write (JSON)")->required();
+  cmd->add_option("--scene", a->scene, "Scene with the a priori model and nominal camera placements");
+  cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares) or devernay (default)")
+      ->check(CLI::IsMember({"baseline", "devernay"}));
+  cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red)");
+  cmd->callback([a] { RunDetect(*a); });
+}
+
+}  // namespace sgcal
