@@ -5,3 +5,6 @@ target_link_libraries(kinematics_bench PRIVATE sgcal_scenes benchmark::benchmark
 add_executable(render_bench render_bench.cc)
 sgcal_target_defaults(render_bench)
 target_link_libraries(render_bench PRIVATE sgcal_render benchmark::benchmark)
+add_executable(detect_bench detect_bench.cc)
+sgcal_target_defaults(detect_bench)
+target_link_libraries(detect_bench PRIVATE sgcal_vision benchmark::benchmark opencv_imgproc)

@@ -1,0 +1,63 @@
+// Detection time per 1024x768 photoreal image of the default scene, per
+// detector, beside cv::Canny alone on the same image.
+//   build/bin/detect_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <opencv2/imgproc.hpp>
+
+#include "render/ground_truth.h"
+#include "render/renderer.h"
+#include "render/sensor_model.h"
+#include "scenes/default_scene.h"
+#include "scenes/kinematics.h"
+#include "vision/prediction.h"
+
+namespace sgcal {
+namespace {
+
+struct Fixture {
+  Scene scene = DefaultScene();
+  cv::Mat grey;
+  Prediction prediction;
+  Fixture() {
+    Renderer r(RenderOptions{});
+    const Iso3& home = scene.platform.T_base_effector_home();
+    const RenderedImage img = r.Render(scene, scene.cameras[0], scene.cameras[0].intrinsics, home);
+    const SensorImage dn = ApplySensor(img.value, img.width, img.height, scene.sensor, 1, 1);
+    grey.create(img.height, img.width, CV_32F);
+    for (int i = 0; i < img.width * img.height; ++i) grey.at<float>(i / img.width, i % img.width) = dn.dn[static_cast<size_t>(i)];
+    prediction = PredictLegs(scene.platform, scene.cameras[0], InverseKinematics(scene.platform, home).encoder_m);
+  }
+};
+
+const Fixture& F() {
+  static const Fixture f;
+  return f;
+}
+
+void BM_CannyAlone(benchmark::State& state) {
+  cv::Mat u8, edges;
+  F().grey.convertTo(u8, CV_8U);
+  for (auto _ : state) {
+    cv::Canny(u8, edges, 15, 45);
+    benchmark::DoNotOptimize(edges.data);
+  }
+}
+BENCHMARK(BM_CannyAlone)->Unit(benchmark::kMillisecond);
+
+void BM_DetectLegs(benchmark::State& state, DetectorKind kind) {
+  DetectorOptions o;
+  o.kind = kind;
+  for (auto _ : state) {
+    auto legs = DetectLegs(F().grey, F().scene.cameras[0].intrinsics, F().prediction.legs, F().scene.platform.leg().radius_m, o);
+    benchmark::DoNotOptimize(legs.data());
+  }
+}
+void BM_DetectBaseline(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kPixelLeastSquares); }
+void BM_DetectDevernay(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kDevernayTls); }
+BENCHMARK(BM_DetectBaseline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectDevernay)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace sgcal
+
+BENCHMARK_MAIN();
