@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds and runs every test: the optimised build with warnings as errors
 # (preset "ci"), then the AddressSanitizer + UndefinedBehaviorSanitizer build
-# (preset "asan"). Installs missing Debian packages first (scripts/setup.sh).
+# (preset "asan"; LeakSanitizer is off there: Mesa's llvmpipe worker threads,
+# alive at exit, make its final scan crash). Installs missing Debian packages
+# first (scripts/setup.sh).
 # Set SGCAL_SKIP_ASAN=1 to run only the first.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
