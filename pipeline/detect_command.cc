@@ -38,8 +38,8 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_option("--dataset", a->dataset, "Dataset folder (with manifest.json)")->required();
   cmd->add_option("--out", a->out, "Observations file to write (JSON)")->required();
   cmd->add_option("--scene", a->scene, "Scene with the a priori model and nominal camera placements");
-  cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares) or devernay (default)")
-      ->check(CLI::IsMember({"baseline", "devernay"}));
+  cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares), devernay (default: sub-pixel edges + robust TLS) or model (devernay refined by a blurred-step fit)")
+      ->check(CLI::IsMember({"baseline", "devernay", "model"}));
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red)");
   cmd->callback([a] { RunDetect(*a); });
 }

@@ -28,7 +28,7 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
   PosePlan plan = scene.pose_plan;
   plan.count = 3;
   const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, 5);
-  Stats stats[2];
+  Stats stats[3];
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
     for (size_t k = 0; k < poses.size(); ++k) {
@@ -44,9 +44,9 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
         if (!t.in_view) continue;
         predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
       }
-      for (int d = 0; d < 2; ++d) {
+      for (int d = 0; d < 3; ++d) {
         DetectorOptions o;
-        o.kind = d == 0 ? DetectorKind::kPixelLeastSquares : DetectorKind::kDevernayTls;
+        o.kind = d == 0 ? DetectorKind::kPixelLeastSquares : d == 1 ? DetectorKind::kDevernayTls : DetectorKind::kModelStep;
         for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
           ASSERT_EQ(obs.status, "ok") << "camera " << c << " pose " << k << " leg " << obs.index;
           const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
@@ -72,11 +72,11 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
       }
     }
   }
-  for (int d = 0; d < 2; ++d) {
+  for (int d = 0; d < 3; ++d) {
     const Stats& s = stats[d];
     std::printf("[ figures  ] %s on flat renders: %d lines, offset RMS %.4f px (worst %.4f), angle RMS %.2e rad; "
                 "%d axes: direction RMS %.2e rad, M_svd RMS %.3f mm\n",
-                d == 0 ? "baseline" : "devernay", s.lines, std::sqrt(s.offset2 / s.lines), s.worst_offset,
+                d == 0 ? "baseline" : d == 1 ? "devernay" : "model", s.lines, std::sqrt(s.offset2 / s.lines), s.worst_offset,
                 std::sqrt(s.angle2 / s.lines), s.legs, std::sqrt(s.axis_angle2 / s.legs),
                 1e3 * std::sqrt(s.m_svd2 / s.legs));
   }
@@ -84,6 +84,9 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
   // Issue target: every fully visible outline within 0.01 px of the analytic line (the
   // renderer itself is exact to 0.002 px on a line's mean at 64 samples/px).
   EXPECT_LT(stats[1].worst_offset, 0.01);
+  // The blurred-step refinement does not reach that target yet (worst 0.0113 px measured: an
+  // erf profile is not the box-filtered ramp of a flat render); this guards what it does reach.
+  EXPECT_LT(stats[2].worst_offset, 0.02);
   EXPECT_LT(std::sqrt(stats[1].angle2 / stats[1].lines), 2e-5);
   // Sub-pixel edges must beat pixel edges clearly on the same images.
   EXPECT_LT(std::sqrt(stats[1].offset2 / stats[1].lines), 0.5 * std::sqrt(stats[0].offset2 / stats[0].lines));

@@ -9,12 +9,20 @@
 
 namespace sgcal {
 
-const char* ToString(DetectorKind kind) { return kind == DetectorKind::kPixelLeastSquares ? "baseline" : "devernay"; }
+const char* ToString(DetectorKind kind) {
+  switch (kind) {
+    case DetectorKind::kPixelLeastSquares: return "baseline";
+    case DetectorKind::kDevernayTls: return "devernay";
+    case DetectorKind::kModelStep: return "model";
+  }
+  return "unknown";
+}
 
 DetectorKind ParseDetectorKind(const std::string& name) {
   if (name == "baseline") return DetectorKind::kPixelLeastSquares;
   if (name == "devernay") return DetectorKind::kDevernayTls;
-  throw InputError("--detector: expected baseline or devernay, got '" + name + "'");
+  if (name == "model") return DetectorKind::kModelStep;
+  throw InputError("--detector: expected baseline, devernay or model, got '" + name + "'");
 }
 
 std::string DetectorOptions::Validate() const {
@@ -33,10 +41,10 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   const std::string invalid = o.Validate();
   if (!invalid.empty()) throw InputError("detector options: " + invalid);
   EdgeOptions edge_options = o.edges;
-  edge_options.subpixel = o.kind == DetectorKind::kDevernayTls;
+  edge_options.subpixel = o.kind != DetectorKind::kPixelLeastSquares;
   LineFitOptions fit_options = o.fit;
   fit_options.least_squares = o.kind == DetectorKind::kPixelLeastSquares;
-  fit_options.robust = o.kind == DetectorKind::kDevernayTls;
+  fit_options.robust = o.kind != DetectorKind::kPixelLeastSquares;
   std::vector<EdgePoint> edges = DetectEdges(image, edge_options);
   if (k.has_distortion() && !edges.empty()) {
     // Lines are straight in the ideal pinhole image: undistort the edge points.
@@ -83,6 +91,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         break;
       }
       LineFit f = *fit;
+      if (o.kind == DetectorKind::kModelStep && !k.has_distortion()) {
+        const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+        cv::Mat grey;
+        image.convertTo(grey, CV_32F);
+        if (const auto step = RefineLineByStepFit(grey, f.line, from, to, o.step)) f.line = step->line;
+      }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
       const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
       const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();

@@ -19,15 +19,17 @@
 
 #include "vision/cylinder_axis.h"
 #include "vision/line_fit.h"
+#include "vision/step_fit.h"
 
 namespace sgcal {
 
 enum class DetectorKind {
   kPixelLeastSquares,  // the paper's baseline: pixel Canny edges, least-squares line
   kDevernayTls,        // Canny/Devernay sub-pixel edges, robust total least squares
+  kModelStep,          // devernay, then each line refined by a blurred-step fit of the intensities (step_fit.h)
 };
 const char* ToString(DetectorKind kind);
-DetectorKind ParseDetectorKind(const std::string& name);  // "baseline" or "devernay"; InputError otherwise
+DetectorKind ParseDetectorKind(const std::string& name);  // "baseline", "devernay" or "model"; InputError otherwise
 
 struct DetectorOptions {
   DetectorKind kind = DetectorKind::kDevernayTls;
@@ -37,6 +39,7 @@ struct DetectorOptions {
   double end_margin_px = 6.0;
   double max_angle_deg = 20.0;
   int min_points = 30;
+  StepFitOptions step;  // kModelStep
   std::string Validate() const;
 };
 

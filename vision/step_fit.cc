@@ -1,0 +1,102 @@
+#include "vision/step_fit.h"
+
+#include <cmath>
+
+#include <ceres/ceres.h>
+
+namespace sgcal {
+namespace {
+
+double Bilinear(const cv::Mat& img, double u, double v) {
+  const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
+  if (u0 < 0 || v0 < 0 || u0 + 1 >= img.cols || v0 + 1 >= img.rows) return std::nan("");
+  const double fu = u - u0, fv = v - v0;
+  const double a = img.at<float>(v0, u0), b = img.at<float>(v0, u0 + 1), c = img.at<float>(v0 + 1, u0),
+               d = img.at<float>(v0 + 1, u0 + 1);
+  return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
+}
+
+// One profile: residuals of all its samples. Parameters: line (delta, phi), blur s, profile (m, a, c).
+struct ProfileCost {
+  ProfileCost(std::vector<double> d, std::vector<double> I, double tau) : d_(std::move(d)), I_(std::move(I)), tau_(tau) {}
+  template <typename T>
+  bool operator()(const T* line, const T* blur, const T* profile, T* residuals) const {
+    const T e = line[0] + T(tau_) * ceres::tan(line[1]);
+    const T s = ceres::abs(blur[0]) + T(1e-3);
+    for (size_t j = 0; j < d_.size(); ++j) {
+      const T x = T(d_[j]) - e;
+      residuals[j] = profile[0] + profile[1] * ceres::erf(x / (T(M_SQRT2) * s)) + profile[2] * x - T(I_[j]);
+    }
+    return true;
+  }
+  static ceres::CostFunction* Create(std::vector<double> d, std::vector<double> I, double tau) {
+    const int n = static_cast<int>(d.size());
+    return new ceres::AutoDiffCostFunction<ProfileCost, ceres::DYNAMIC, 2, 1, 3>(
+        new ProfileCost(std::move(d), std::move(I), tau), n);
+  }
+  std::vector<double> d_, I_;
+  double tau_;
+};
+
+}  // namespace
+
+std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
+                                           const Vec2& to, const StepFitOptions& o) {
+  const Vec2 n0(l0.x(), l0.y());
+  const Vec2 t0(-n0.y(), n0.x());
+  // Reference point: the middle of the stretch, on the initial line.
+  Vec2 p0 = 0.5 * (from + to);
+  p0 -= (n0.dot(p0) + l0.z()) * n0;
+  const double half = 0.5 * t0.dot(to - from);
+  const double span = std::abs(half);
+  std::vector<double> offsets;
+  for (double d = -o.half_width_px; d <= o.half_width_px + 1e-9; d += o.sample_step_px) offsets.push_back(d);
+  double line[2] = {0.0, 0.0};
+  double blur[1] = {o.initial_blur_px};
+  std::vector<std::array<double, 3>> profiles;
+  std::vector<double> taus;
+  std::vector<std::vector<double>> samples;
+  for (double tau = -span; tau <= span; tau += o.profile_spacing_px) {
+    std::vector<double> I;
+    bool ok = true;
+    for (double d : offsets) {
+      const Vec2 q = p0 + tau * t0 + d * n0;
+      const double v = Bilinear(image, q.x(), q.y());
+      if (std::isnan(v)) { ok = false; break; }
+      I.push_back(v);
+    }
+    if (!ok) continue;
+    taus.push_back(tau);
+    samples.push_back(std::move(I));
+  }
+  if (samples.size() < 10) return std::nullopt;
+  profiles.resize(samples.size());
+  ceres::Problem problem;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const auto& I = samples[k];
+    const double lo = I.front(), hi = I.back();
+    profiles[k] = {0.5 * (lo + hi), 0.5 * (hi - lo), 0.0};
+    problem.AddResidualBlock(ProfileCost::Create(offsets, I, taus[k]), new ceres::HuberLoss(o.huber_scale), line, blur,
+                             profiles[k].data());
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::SPARSE_SCHUR;
+  so.max_num_iterations = 30;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  if (summary.termination_type == ceres::FAILURE || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px)
+    return std::nullopt;
+  StepFit fit;
+  // Back to (a, b, c): rotate the normal by phi, through p0 + delta n0.
+  const double c = std::cos(line[1]), s = std::sin(line[1]);
+  const Vec2 n = c * n0 - s * t0;  // the edge e = delta + tau tan(phi) along n0 has this normal
+  const Vec2 p = p0 + line[0] * n0;
+  fit.line = Eigen::Vector3d(n.x(), n.y(), -n.dot(p));
+  fit.blur_px = std::abs(blur[0]);
+  fit.profiles = static_cast<int>(samples.size());
+  fit.rms_grey = std::sqrt(2.0 * summary.final_cost / static_cast<double>(samples.size() * offsets.size()));
+  return fit;
+}
+
+}  // namespace sgcal

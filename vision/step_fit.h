@@ -1,0 +1,42 @@
+// Model-based refinement of an outline line: the intensities across the line
+// are fitted with the image of a blurred step (the leg's silhouette seen
+// through the optics), instead of taking gradient maxima.
+//
+// Around an initial line (normal n0, point p0, tangent t0) profiles are
+// sampled (bilinear) at offsets d_j in [-half_width, half_width] along n0, at
+// positions tau_k along t0. The line is (offset delta, angle phi) relative to
+// the initial one: the edge crosses profile k at e_k = delta + tau_k tan(phi).
+// Each profile has its own level m_k, contrast a_k and shading slope c_k; the
+// blur s (Gaussian sigma, px) is common:
+//   I_kj = m_k + a_k erf((d_j - e_k) / (sqrt(2) s)) + c_k (d_j - e_k)
+// Solved with Ceres (automatic derivatives, Huber loss on intensities).
+#pragma once
+
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "vision/line_fit.h"
+
+namespace sgcal {
+
+struct StepFitOptions {
+  double half_width_px = 4.0;
+  double sample_step_px = 0.5;
+  double profile_spacing_px = 1.0;
+  double huber_scale = 4.0;   // grey levels
+  double initial_blur_px = 0.8;
+};
+
+struct StepFit {
+  Eigen::Vector3d line;  // refined (a, b, c), same orientation as the initial one
+  double blur_px = 0.0;
+  double rms_grey = 0.0;
+  int profiles = 0;
+};
+
+// `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use.
+std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
+                                           const Vec2& to, const StepFitOptions& options = {});
+
+}  // namespace sgcal
