@@ -18,12 +18,7 @@ void RunDetect(const DetectArgs& a) {
   DetectorOptions o;
   o.kind = ParseDetectorKind(a.detector);
   LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
-  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, [](int done, int total) {
-    if (GetLogLevel() >= LogLevel::kInfo) {
-      std::fprintf(stderr, "\rsgcal: detected %d/%d frames", done, total);
-      if (done == total) std::fputc('\n', stderr);
-    }
-  });
+  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, FrameProgress("detected"));
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }
 

@@ -1,6 +1,9 @@
 #include "pipeline/log.h"
 
+#include <unistd.h>
+
 #include <atomic>
+#include <algorithm>
 #include <cstdio>
 
 namespace sgcal {
@@ -14,6 +17,19 @@ LogLevel GetLogLevel() { return static_cast<LogLevel>(g_level.load()); }
 void LogLine(LogLevel level, const std::string& line) {
   if (static_cast<int>(level) > g_level.load()) return;
   std::fprintf(stderr, "sgcal: %s\n", line.c_str());
+}
+
+std::function<void(int, int)> FrameProgress(const std::string& verb) {
+  const bool terminal = isatty(fileno(stderr)) != 0;
+  return [verb, terminal](int done, int total) {
+    if (GetLogLevel() < LogLevel::kInfo) return;
+    if (terminal) {
+      std::fprintf(stderr, "\rsgcal: %s %d/%d frames", verb.c_str(), done, total);
+      if (done == total) std::fputc('\n', stderr);
+    } else if (done == total || done % std::max(1, total / 10) == 0) {
+      std::fprintf(stderr, "sgcal: %s %d/%d frames\n", verb.c_str(), done, total);
+    }
+  };
 }
 
 }  // namespace sgcal

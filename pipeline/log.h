@@ -1,6 +1,7 @@
 // Logs and progress go to stderr; results and summaries go to stdout.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <fmt/format.h>
@@ -21,5 +22,10 @@ template <typename... Args>
 void LogDebug(fmt::format_string<Args...> f, Args&&... args) {
   LogLine(LogLevel::kDebug, fmt::format(f, std::forward<Args>(args)...));
 }
+
+// A progress callback (done, total) that rewrites one stderr line
+// "sgcal: <verb> done/total frames" at the info level; on a terminal only, so
+// logs of scripted runs stay clean (the summary line is always printed).
+std::function<void(int, int)> FrameProgress(const std::string& verb);
 
 }  // namespace sgcal

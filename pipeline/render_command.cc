@@ -45,12 +45,7 @@ void RunRender(const RenderArgs& a) {
   o.encoder_noise_m = a.encoder_noise_um * 1e-6;
   LogInfo("rendering scene '{}' ({} cameras, pose plan {}, seed {}) into {}", scene.name, scene.cameras.size(),
           ToString(scene.pose_plan.kind), scene.seed, a.out);
-  const DatasetSummary s = WriteDataset(scene, o, a.out, [](int done, int total) {
-    if (GetLogLevel() >= LogLevel::kInfo) {
-      std::fprintf(stderr, "\rsgcal: rendered %d/%d frames", done, total);
-      if (done == total) std::fputc('\n', stderr);
-    }
-  });
+  const DatasetSummary s = WriteDataset(scene, o, a.out, FrameProgress("rendered"));
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }
 
