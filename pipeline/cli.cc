@@ -8,6 +8,7 @@
 
 #include "pipeline/log.h"
 #include "pipeline/detect_command.h"
+#include "pipeline/evaluate_detector.h"
 #include "pipeline/render_command.h"
 #include "pipeline/scene_command.h"
 #include "scenes/errors.h"
@@ -34,6 +35,7 @@ int RunCli(int argc, char** argv) {
   AddSceneCommand(app);
   AddRenderCommand(app);
   AddDetectCommand(app);
+  AddEvaluateDetectorCommand(app);
 
   try {
     app.parse(argc, argv);

@@ -42,9 +42,10 @@ double PoissonFromBits(double mean, std::uint64_t bits_a, std::uint64_t bits_b) 
 
 int StoredBits(const SensorOptions& o) { return o.exposures_averaged > 1 ? 16 : o.bits; }
 
-SensorImage ApplySensor(const std::vector<float>& luminance, int width, int height, const SensorOptions& o,
-                        std::uint64_t seed, std::uint64_t frame_key, int threads) {
-  // Optics: defocus PSF, then vignetting.
+namespace {
+
+// The defocus PSF applied to the luminance.
+cv::Mat Defocus(const std::vector<float>& luminance, int width, int height, const SensorOptions& o) {
   cv::Mat Y(height, width, CV_32F, const_cast<float*>(luminance.data()));
   cv::Mat blurred;
   if (o.defocus_sigma_px > 0.0) {
@@ -54,6 +55,30 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
   } else {
     blurred = Y.clone();
   }
+  return blurred;
+}
+
+}  // namespace
+
+std::vector<float> MeanSignalDn(const std::vector<float>& luminance, int width, int height, const SensorOptions& o) {
+  const cv::Mat blurred = Defocus(luminance, width, height, o);
+  const double cx = 0.5 * (width - 1), cy = 0.5 * (height - 1), r2_corner = cx * cx + cy * cy;
+  std::vector<float> out(static_cast<size_t>(width) * static_cast<size_t>(height));
+  for (int r = 0; r < height; ++r)
+    for (int c = 0; c < width; ++c) {
+      const double r2 = ((c - cx) * (c - cx) + (r - cy) * (r - cy)) / r2_corner;
+      const double e = o.quantum_efficiency * o.exposure_photons * (1.0 - o.vignetting * r2) *
+                       static_cast<double>(std::max(0.0f, blurred.at<float>(r, c)));
+      out[static_cast<size_t>(r) * static_cast<size_t>(width) + static_cast<size_t>(c)] =
+          static_cast<float>(o.gain_dn_per_e * std::min(e, o.full_well_e) + o.black_level_dn);
+    }
+  return out;
+}
+
+SensorImage ApplySensor(const std::vector<float>& luminance, int width, int height, const SensorOptions& o,
+                        std::uint64_t seed, std::uint64_t frame_key, int threads) {
+  // Optics: defocus PSF, then vignetting.
+  const cv::Mat blurred = Defocus(luminance, width, height, o);
   SensorImage out;
   out.width = width;
   out.height = height;

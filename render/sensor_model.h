@@ -26,6 +26,11 @@ struct SensorImage {
 SensorImage ApplySensor(const std::vector<float>& luminance, int width, int height, const SensorOptions& options,
                         std::uint64_t seed, std::uint64_t frame_key, int threads = 1);
 
+// The mean digital signal (DN, float, not quantised, no noise): defocus,
+// vignetting, exposure, QE, gain and black level as ApplySensor, with full-well
+// clipping and without the fixed patterns. For detector evaluations.
+std::vector<float> MeanSignalDn(const std::vector<float>& luminance, int width, int height, const SensorOptions& options);
+
 // Bit depth of the stored image: the sensor's, or 16 when several exposures
 // are averaged (the mean is kept to 1/2^(16-bits) DN instead of rounding it away).
 int StoredBits(const SensorOptions& options);

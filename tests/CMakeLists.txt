@@ -6,6 +6,7 @@ add_executable(sgcal_tests
   cylinder_axis_test.cc
   detect_test.cc
   distortion_test.cc
+  evaluate_detector_test.cc
   evaluation_test.cc
   geometry_test.cc
   identification_test.cc
@@ -46,6 +47,8 @@ add_test(NAME cli.render_bad_scene COMMAND ${CLI_TEST} 2 "expected [q_min, q_max
 add_test(NAME cli.detect_missing_dataset COMMAND ${CLI_TEST} 2 "manifest.json: cannot open" -- ${SGCAL_BIN} detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/no-such-dataset --out ${CMAKE_CURRENT_BINARY_DIR}/obs.json)
 add_test(NAME cli.detect_flat COMMAND ${CLI_TEST} 0 "180/180 legs measured" -- ${SGCAL_BIN} -q detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_obs.json)
 set_tests_properties(cli.detect_flat PROPERTIES DEPENDS cli.render_flat)
+add_test(NAME cli.evaluate_detector_bad_noise COMMAND ${CLI_TEST} 2 "--noise: expected a comma-separated list" -- ${SGCAL_BIN} evaluate-detector --noise 1,x --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
+add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
 file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
 foreach(bad ${BAD_SCENES})
   get_filename_component(name ${bad} NAME_WE)

@@ -1,0 +1,75 @@
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "pipeline/evaluate_detector.h"
+#include "pipeline/log.h"
+#include "scenes/errors.h"
+
+namespace sgcal {
+namespace {
+
+struct Args {
+  std::string scene, out, noise = "0.5,1,2,4", detectors = "baseline,devernay,model";
+  int shots = 10, samples = 16;
+  std::uint64_t seed = 1;
+};
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> parts;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) parts.push_back(item);
+  return parts;
+}
+
+void Run(const Args& a) {
+  EvaluateDetectorOptions o;
+  o.noise_dn.clear();
+  for (const std::string& n : Split(a.noise)) {
+    try {
+      size_t used = 0;
+      o.noise_dn.push_back(std::stod(n, &used));
+      if (used != n.size()) throw std::invalid_argument(n);
+    } catch (const std::exception&) {
+      throw InputError("--noise: expected a comma-separated list of numbers (DN), got '" + a.noise + "'");
+    }
+  }
+  o.detectors.clear();
+  for (const std::string& d : Split(a.detectors)) o.detectors.push_back(ParseDetectorKind(d));
+  o.shots = a.shots;
+  o.samples_per_pixel = a.samples;
+  o.seed = a.seed;
+  const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, a.out);
+  std::printf("%-10s %-9s %12s %12s %12s\n", "noise_dn", "detector", "offset std", "offset bias", "CRLB (px)");
+  for (const auto& r : s.rows)
+    if (r.metric == "offset_px")
+      std::printf("%-10.3g %-9s %12.5f %12.5f %12.5f\n", r.noise_dn, r.detector.c_str(), r.std, r.bias, r.crlb);
+  for (const auto& [name, ms] : s.ms_per_image) std::printf("%s: %.1f ms per image (median)\n", name.c_str(), ms);
+  std::printf("%s: detector_evaluation.csv, .json%s\n", a.out.c_str(), ", .png (when matplotlib is available)");
+}
+
+}  // namespace
+
+void AddEvaluateDetectorCommand(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate-detector",
+      "The paper's measurement-noise experiment (section 4.2) on rendered images: bias and standard deviation of the "
+      "line offset and angle, axis angles and axis points per detector and noise level, beside Table 1 and the "
+      "Cramer-Rao bound; CSV, JSON and a plot in --out.");
+  cmd->add_option("--scene", a->scene, "Scene file; default the built-in scene (its first camera is used)");
+  cmd->add_option("--noise", a->noise, "Comma-separated noise levels, DN rms of additive Gaussian noise (default 0.5,1,2,4)");
+  cmd->add_option("--detectors", a->detectors, "Comma-separated detectors (default baseline,devernay,model)");
+  cmd->add_option("--shots", a->shots, "Images per pose and noise level (default 10)")->check(CLI::Range(2, 10000));
+  cmd->add_option("--samples", a->samples, "Render samples per pixel (default 16)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--seed", a->seed, "Noise seed (default 1)");
+  cmd->add_option("--out", a->out, "Output folder")->required();
+  cmd->callback([a] { Run(*a); });
+}
+
+}  // namespace sgcal
