@@ -186,6 +186,18 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
         l["edge_points"] = {obs.lines[0].points, obs.lines[1].points};
         l["rms_px"] = {obs.lines[0].rms_px, obs.lines[1].rms_px};
         l["line_uncertainty"] = cov;
+        auto matrix = [](const auto& M) {
+          json rows = json::array();
+          for (int r = 0; r < M.rows(); ++r) {
+            json row = json::array();
+            for (int c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
+            rows.push_back(row);
+          }
+          return rows;
+        };
+        l["u_camera_covariance"] = matrix(Eigen::Matrix3d(obs.u_m_svd_covariance.topLeftCorner<3, 3>()));
+        l["M_svd_covariance"] = matrix(Eigen::Matrix3d(obs.u_m_svd_covariance.bottomRightCorner<3, 3>()));
+        l["M_ls_covariance"] = matrix(obs.m_ls_covariance);
         ++summary.legs_ok;
       }
       ++summary.legs;

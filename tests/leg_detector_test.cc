@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +91,65 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
   EXPECT_LT(std::sqrt(stats[1].angle2 / stats[1].lines), 2e-5);
   // Sub-pixel edges must beat pixel edges clearly on the same images.
   EXPECT_LT(std::sqrt(stats[1].offset2 / stats[1].lines), 0.5 * std::sqrt(stats[0].offset2 / stats[0].lines));
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// The propagated axis covariance against the scatter of repeated noisy shots.
+TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
+  const Scene scene = DefaultScene();
+  RenderOptions ro;
+  ro.shading = Shading::kFlat;
+  ro.samples_per_pixel = 16;
+  Renderer renderer(ro);
+  const Camera& cam = scene.cameras[0];
+  const Iso3& home = scene.platform.T_base_effector_home();
+  const RenderedImage img = renderer.Render(scene, cam, cam.intrinsics, home);
+  const FrameTruth truth = ComputeFrameTruth(scene, 0, 0, 0, home, InverseKinematics(scene.platform, home).encoder_m);
+  std::vector<PredictedLeg> predicted;
+  for (int leg : cam.observed_legs) {
+    const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
+    predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+  }
+  const int shots = 24;
+  std::map<int, std::vector<double>> z_ls, u_x;
+  std::map<int, double> predicted_z, predicted_u;
+  Rng rng(9, 0);
+  for (int s = 0; s < shots; ++s) {
+    cv::Mat grey(img.height, img.width, CV_32F);
+    for (int i = 0; i < img.width * img.height; ++i)
+      grey.at<float>(i / img.width, i % img.width) =
+          static_cast<float>(40.0 + 160.0 * static_cast<double>(img.value[static_cast<size_t>(i)]) + 3.0 * rng.Normal());
+    for (const LegObservation& o : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, {})) {
+      ASSERT_EQ(o.status, "ok");
+      ASSERT_TRUE(o.axis->M_ls.has_value());
+      z_ls[o.index].push_back(o.axis->M_ls->z());
+      u_x[o.index].push_back(o.axis->u_camera.x());
+      predicted_z[o.index] += std::sqrt(o.m_ls_covariance(2, 2)) / shots;
+      predicted_u[o.index] += std::sqrt(o.u_m_svd_covariance(0, 0)) / shots;
+    }
+  }
+  auto stdev = [](const std::vector<double>& v) {
+    double m = 0, s2 = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    for (double x : v) s2 += (x - m) * (x - m);
+    return std::sqrt(s2 / static_cast<double>(v.size() - 1));
+  };
+  for (const auto& [leg, v] : z_ls) {
+    const double rz = stdev(v) / predicted_z[leg], ru = stdev(u_x[leg]) / predicted_u[leg];
+    std::printf("[ figures  ] leg %d: observed / predicted std of z_MLS %.2f, of u_x %.2f\n", leg, rz, ru);
+    // Edge points share the smoothing kernel, so the scatter-based prediction is optimistic
+    // by the square root of their correlation length (~2 points); 24 shots know a std to 15 %.
+    EXPECT_GT(rz, 0.6);
+    EXPECT_LT(rz, 3.0);
+    EXPECT_GT(ru, 0.6);
+    EXPECT_LT(ru, 3.0);
+  }
 }
 
 }  // namespace

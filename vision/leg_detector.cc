@@ -35,6 +35,48 @@ std::string DetectorOptions::Validate() const {
   return "";
 }
 
+namespace {
+
+// The line rotated by d_angle about its centroid and moved by d_offset along its normal.
+Eigen::Vector3d Perturbed(const LineFit& f, double d_angle, double d_offset) {
+  const Vec2 n(f.line.x(), f.line.y());
+  const double c = std::cos(d_angle), s = std::sin(d_angle);
+  const Vec2 n2(c * n.x() - s * n.y(), s * n.x() + c * n.y());
+  const Vec2 p = f.centroid_px + d_offset * n;
+  return {n2.x(), n2.y(), -n2.dot(p)};
+}
+
+// Covariances of the axis from the lines' (angle, offset) uncertainties.
+void PropagateAxisCovariance(const Eigen::Matrix3d& Kt, double R, LegObservation* obs) {
+  Eigen::Matrix<double, 9, 4> J = Eigen::Matrix<double, 9, 4>::Zero();
+  Eigen::Vector4d sigma(obs->lines[0].sigma_angle_rad, obs->lines[0].sigma_offset_px, obs->lines[1].sigma_angle_rad,
+                        obs->lines[1].sigma_offset_px);
+  auto axis_of = [&](int param, double step) -> std::optional<Eigen::Matrix<double, 9, 1>> {
+    std::array<Vec3, 2> h;
+    for (int i = 0; i < 2; ++i) {
+      const double da = param == 2 * i ? step : 0.0, dr = param == 2 * i + 1 ? step : 0.0;
+      h[static_cast<size_t>(i)] = (Kt * Perturbed(obs->lines[static_cast<size_t>(i)], da, dr)).normalized();
+    }
+    const auto a = AxisFromOutlines(h[0], h[1], R);
+    if (!a || !a->M_ls) return std::nullopt;
+    Eigen::Matrix<double, 9, 1> v;
+    v << a->u_camera, a->M_svd, *a->M_ls;
+    return v;
+  };
+  for (int k = 0; k < 4; ++k) {
+    const double step = std::max(sigma[k], 1e-9);
+    const auto plus = axis_of(k, step), minus = axis_of(k, -step);
+    if (!plus || !minus) return;
+    J.col(k) = (*plus - *minus) / (2.0 * step);
+  }
+  const Eigen::Matrix4d S = sigma.cwiseProduct(sigma).asDiagonal();
+  const Eigen::Matrix<double, 9, 9> C = J * S * J.transpose();
+  obs->u_m_svd_covariance = C.topLeftCorner<6, 6>();
+  obs->m_ls_covariance = C.bottomRightCorner<3, 3>();
+}
+
+}  // namespace
+
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
                                        const std::vector<PredictedLeg>& legs, double radius_m,
                                        const DetectorOptions& o) {
@@ -109,6 +151,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);
       obs.status = obs.axis ? "ok" : "not_found";
+      if (obs.axis) PropagateAxisCovariance(Kt, radius_m, &obs);
     }
     out.push_back(obs);
   }

@@ -56,6 +56,10 @@ struct LegObservation {
   std::array<Vec3, 2> h_camera;
   std::optional<CylinderAxis> axis;
   std::array<std::vector<Vec2>, 2> edge_points;  // the points each line was fitted to (ideal image)
+  // First-order covariance of (u, M_svd) and of M_ls, propagated from the two
+  // lines' (angle, offset) covariances by central differences (zero when unknown).
+  Eigen::Matrix<double, 6, 6> u_m_svd_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix3d m_ls_covariance = Eigen::Matrix3d::Zero();
 };
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,
