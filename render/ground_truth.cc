@@ -56,33 +56,18 @@ struct Occluder {
   int leg = 0;  // owning leg (1..6) or 0
 };
 
-// The same solids the renderer draws (scene_mesh.cc), in the camera frame.
+// The solids the renderer draws (PlatformSolids), in the camera frame.
 std::vector<Occluder> Occluders(const Platform& platform, const Iso3& T, const Iso3& T_camera_base) {
   std::vector<Occluder> out;
-  const LegShape& leg = platform.leg();
-  const LegState legs = InverseKinematics(platform, T);
-  auto cyl = [&](const Vec3& from_base, const Vec3& to_base, double R, int id) {
-    const Vec3 a = T_camera_base * from_base, b = T_camera_base * to_base;
-    out.push_back({Occluder::kCylinder, a, (b - a).normalized(), (b - a).norm(), R, id});
-  };
-  for (int j = 0; j < 6; ++j) {
-    const auto k = static_cast<size_t>(j);
-    const Vec3& A = platform.A_in_base(j);
-    const Vec3& u = legs.u_in_base[k];
-    const double L = legs.length_m[k];
-    cyl(A + leg.section_start_m * u, A + leg.section_end_m * u, leg.radius_m, j + 1);
-    if (leg.section_start_m > 0.5 * leg.joint_radius_m)
-      cyl(A + 0.5 * leg.joint_radius_m * u, A + leg.section_start_m * u, 0.6 * leg.radius_m, j + 1);
-    if (L - 0.5 * leg.joint_radius_m > leg.section_end_m)
-      cyl(A + leg.section_end_m * u, A + (L - 0.5 * leg.joint_radius_m) * u, leg.rod_radius_m, j + 1);
-    out.push_back({Occluder::kSphere, T_camera_base * A, Vec3::Zero(), 0, leg.joint_radius_m, 0});
-    out.push_back({Occluder::kSphere, T_camera_base * (T * platform.B_in_effector(j)), Vec3::Zero(), 0,
-                   leg.joint_radius_m, 0});
+  for (const Solid& s : PlatformSolids(platform, T)) {
+    const Vec3 a = T_camera_base * s.from_base;
+    if (s.kind == Solid::Kind::kSphere) {
+      out.push_back({Occluder::kSphere, a, Vec3::Zero(), 0, s.radius_m, s.leg});
+    } else {
+      const Vec3 b = T_camera_base * s.to_base;
+      out.push_back({Occluder::kCylinder, a, (b - a).normalized(), (b - a).norm(), s.radius_m, s.leg});
+    }
   }
-  const PlateShape& plates = platform.plates();
-  cyl(Vec3(0, 0, -leg.joint_radius_m - plates.base_thickness_m), Vec3(0, 0, -leg.joint_radius_m), plates.base_radius_m, 0);
-  cyl(T * Vec3(0, 0, leg.joint_radius_m), T * Vec3(0, 0, leg.joint_radius_m + plates.effector_thickness_m),
-      plates.effector_radius_m, 0);
   return out;
 }
 

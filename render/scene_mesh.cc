@@ -110,6 +110,40 @@ class MeshBuilder {
 
 }  // namespace
 
+std::vector<Solid> PlatformSolids(const Platform& platform, const Iso3& T) {
+  std::vector<Solid> out;
+  const LegShape& leg = platform.leg();
+  const LegState legs = InverseKinematics(platform, T);
+  auto cylinder = [&out](const Vec3& from, const Vec3& to, double radius, std::int32_t material, std::int32_t id,
+                         bool caps) {
+    out.push_back({Solid::Kind::kCylinder, from, to, radius, material, id, caps});
+  };
+  auto sphere = [&out](const Vec3& centre, double radius) {
+    out.push_back({Solid::Kind::kSphere, centre, centre, radius, kJoints, 0, false});
+  };
+  for (int j = 0; j < 6; ++j) {
+    const auto k = static_cast<size_t>(j);
+    const Vec3& A = platform.A_in_base(j);
+    const Vec3& u = legs.u_in_base[k];
+    const double L = legs.length_m[k];
+    const std::int32_t id = j + 1;
+    cylinder(A + leg.section_start_m * u, A + leg.section_end_m * u, leg.radius_m, kLegBody, id, true);
+    if (leg.section_start_m > 0.5 * leg.joint_radius_m)
+      cylinder(A + 0.5 * leg.joint_radius_m * u, A + leg.section_start_m * u, 0.6 * leg.radius_m, kJoints, id, false);
+    if (L - 0.5 * leg.joint_radius_m > leg.section_end_m)
+      cylinder(A + leg.section_end_m * u, A + (L - 0.5 * leg.joint_radius_m) * u, leg.rod_radius_m, kLegRod, id, false);
+    sphere(A, leg.joint_radius_m);
+    sphere(T * platform.B_in_effector(j), leg.joint_radius_m);
+  }
+  const PlateShape& plates = platform.plates();
+  const double base_top = -leg.joint_radius_m;
+  cylinder(Vec3(0, 0, base_top - plates.base_thickness_m), Vec3(0, 0, base_top), plates.base_radius_m, kBasePlate, 0,
+           true);
+  cylinder(T * Vec3(0, 0, leg.joint_radius_m), T * Vec3(0, 0, leg.joint_radius_m + plates.effector_thickness_m),
+           plates.effector_radius_m, kEffectorPlate, 0, true);
+  return out;
+}
+
 double FloorHeight(const Platform& platform) {
   return -platform.leg().joint_radius_m - platform.plates().base_thickness_m - 0.002;
 }
@@ -121,56 +155,31 @@ PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T, const Is
   mesh.reserve(static_cast<size_t>(6 * (o.sphere_segments * o.sphere_segments * 6) + 4 * o.plate_segments * 12 + 36 * 18 + 12 +
                                    (o.analytic_legs ? 0 : 6 * (o.body_segments + 2 * o.rod_segments) * 12)));
   MeshBuilder b(T_camera_base, &mesh);
-  struct Pending {
-    Vec3 from, to;
-    double radius;
-    std::int32_t material, leg;
-  };
-  std::vector<Pending> cylinders;
-  auto cylinder = [&](const Vec3& from, const Vec3& to, double radius, int segments, bool caps, std::int32_t material,
-                      std::int32_t leg) {
-    if (o.analytic_legs) cylinders.push_back({from, to, radius, material, leg});
-    else b.Cylinder(from, to, radius, segments, caps, material, leg);
-  };
-  const LegShape& leg = platform.leg();
-  const LegState legs = InverseKinematics(platform, T);
-  for (int j = 0; j < 6; ++j) {
-    const auto k = static_cast<size_t>(j);
-    const Vec3& A = platform.A_in_base(j);
-    const Vec3& u = legs.u_in_base[k];
-    const double L = legs.length_m[k];
-    const std::int32_t id = j + 1;
-    cylinder(A + leg.section_start_m * u, A + leg.section_end_m * u, leg.radius_m, o.body_segments, true, kLegBody, id);
-    const double adapter_radius = 0.6 * leg.radius_m;
-    if (leg.section_start_m > 0.5 * leg.joint_radius_m)
-      cylinder(A + 0.5 * leg.joint_radius_m * u, A + leg.section_start_m * u, adapter_radius, o.rod_segments, false,
-               kJoints, id);
-    if (L - 0.5 * leg.joint_radius_m > leg.section_end_m)
-      cylinder(A + leg.section_end_m * u, A + (L - 0.5 * leg.joint_radius_m) * u, leg.rod_radius_m, o.rod_segments,
-               false, kLegRod, id);
-    b.Sphere(A, leg.joint_radius_m, o.sphere_segments, kJoints, 0);
-    b.Sphere(T * platform.B_in_effector(j), leg.joint_radius_m, o.sphere_segments, kJoints, 0);
+  const std::vector<Solid> solids = PlatformSolids(platform, T);
+  for (const Solid& solid : solids) {
+    if (solid.kind == Solid::Kind::kSphere) {
+      b.Sphere(solid.from_base, solid.radius_m, o.sphere_segments, solid.material, solid.leg);
+    } else if (solid.leg == 0) {
+      b.Cylinder(solid.from_base, solid.to_base, solid.radius_m, o.plate_segments, solid.caps, solid.material, 0);
+    } else if (!o.analytic_legs) {
+      const int segments = solid.material == kLegBody ? o.body_segments : o.rod_segments;
+      b.Cylinder(solid.from_base, solid.to_base, solid.radius_m, segments, solid.caps, solid.material, solid.leg);
+    }
   }
-  const PlateShape& plates = platform.plates();
-  const double base_top = -leg.joint_radius_m;
-  b.Cylinder(Vec3(0, 0, base_top - plates.base_thickness_m), Vec3(0, 0, base_top), plates.base_radius_m,
-             o.plate_segments, true, kBasePlate, 0);
-  const Vec3 eff_bottom = T * Vec3(0, 0, leg.joint_radius_m);
-  const Vec3 eff_top = T * Vec3(0, 0, leg.joint_radius_m + plates.effector_thickness_m);
-  b.Cylinder(eff_bottom, eff_top, plates.effector_radius_m, o.plate_segments, true, kEffectorPlate, 0);
   const double z = FloorHeight(platform), s = o.floor_half_size_m;
   b.Quad(Vec3(-s, -s, z), Vec3(s, -s, z), Vec3(s, s, z), Vec3(-s, s, z), Vec3::UnitZ(), kFloor);
   result.mesh_vertex_count = static_cast<int>(mesh.size());
-  for (const Pending& c : cylinders) {
+  for (const Solid& c : solids) {
+    if (!o.analytic_legs || c.kind != Solid::Kind::kCylinder || c.leg == 0) continue;
     CylinderImpostor imp;
-    imp.start_camera = T_camera_base * c.from;
-    imp.u_camera = T_camera_base.linear() * (c.to - c.from).normalized();
-    imp.length_m = (c.to - c.from).norm();
-    imp.radius_m = c.radius;
+    imp.start_camera = T_camera_base * c.from_base;
+    imp.u_camera = T_camera_base.linear() * (c.to_base - c.from_base).normalized();
+    imp.length_m = (c.to_base - c.from_base).norm();
+    imp.radius_m = c.radius_m;
     imp.material = c.material;
     imp.leg = c.leg;
     imp.first_vertex = static_cast<int>(mesh.size());
-    b.CylinderBox(c.from, c.to, c.radius, c.material, c.leg);
+    b.CylinderBox(c.from_base, c.to_base, c.radius_m, c.material, c.leg);
     result.cylinders.push_back(imp);
   }
   return result;

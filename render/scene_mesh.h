@@ -41,6 +41,24 @@ struct MeshVertex {
   std::int32_t leg;    // 1..6 for leg parts, 0 otherwise
 };
 
+// One solid part of the platform at a pose, in the base frame: the one list
+// of what is drawn (scene_mesh.cc) and of what can hide an outline
+// (ground_truth.cc), so the two cannot disagree. The floor is not a solid.
+struct Solid {
+  enum class Kind { kCylinder, kSphere };
+  Kind kind = Kind::kCylinder;
+  Vec3 from_base = Vec3::Zero();  // cylinder start, or sphere centre
+  Vec3 to_base = Vec3::Zero();    // cylinder end
+  double radius_m = 0.0;
+  std::int32_t material = 0;      // MaterialSlot
+  std::int32_t leg = 0;           // 1..6 for the legs' cylinders, 0 otherwise
+  bool caps = false;              // closed ends (cylinders)
+};
+
+// Per leg: the observed body (caps), the adapter from the base joint, the rod
+// to the effector joint, the two joint balls; then the base and effector plates.
+std::vector<Solid> PlatformSolids(const Platform& platform, const Iso3& T_base_effector);
+
 // A finite cylinder drawn by ray casting, with its bounding box's triangles.
 struct CylinderImpostor {
   Vec3 start_camera;  // axis point at the start of the cylinder

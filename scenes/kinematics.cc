@@ -74,13 +74,13 @@ NewtonResult SolveNewton(const Platform& platform, const Vec6& L_target, const F
     const double r_norm = r.norm();
     double alpha = 1.0;
     Iso3 T_new = ApplyTwist(*T, step);
-    double r_new = (LegLengths(platform, T_new) - L_target).norm();
+    Vec6 residual_new = LegLengths(platform, T_new) - L_target;
     int halvings = 0;
-    while (r_new > r_norm && r_new > 1e-3 * o.tolerance_m && halvings < 30) {
+    while (residual_new.norm() > r_norm && residual_new.norm() > 1e-3 * o.tolerance_m && halvings < 30) {
       alpha *= 0.5;
       ++halvings;
       T_new = ApplyTwist(*T, alpha * step);
-      r_new = (LegLengths(platform, T_new) - L_target).norm();
+      residual_new = LegLengths(platform, T_new) - L_target;
     }
     ++s->iterations;
     if (halvings == 30) {
@@ -90,7 +90,7 @@ NewtonResult SolveNewton(const Platform& platform, const Vec6& L_target, const F
     *T = T_new;
     s->last_step_m = alpha * step.head<3>().norm();
     s->last_step_rad = alpha * step.tail<3>().norm();
-    const double max_err = (LegLengths(platform, *T) - L_target).cwiseAbs().maxCoeff();
+    const double max_err = residual_new.cwiseAbs().maxCoeff();  // of the accepted pose
     s->max_length_error_m = max_err;
     if (s->last_step_m < o.tolerance_m && s->last_step_rad < o.tolerance_rad &&
         max_err < o.tolerance_m) {

@@ -144,11 +144,12 @@ TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
     const double rz = stdev(v) / predicted_z[leg], ru = stdev(u_x[leg]) / predicted_u[leg];
     std::printf("[ figures  ] leg %d: observed / predicted std of z_MLS %.2f, of u_x %.2f\n", leg, rz, ru);
     // Edge points share the smoothing kernel, so the scatter-based prediction is optimistic
-    // by the square root of their correlation length (~2 points); 24 shots know a std to 15 %.
-    EXPECT_GT(rz, 0.6);
-    EXPECT_LT(rz, 3.0);
-    EXPECT_GT(ru, 0.6);
-    EXPECT_LT(ru, 3.0);
+    // by the square root of their correlation length (2 to 4 points: 1.4 to 2); 24 shots know
+    // a standard deviation to 15 %. Measured: 1.1 to 1.9.
+    EXPECT_GT(rz, 0.85);
+    EXPECT_LT(rz, 2.3);
+    EXPECT_GT(ru, 0.85);
+    EXPECT_LT(ru, 2.3);
   }
 }
 

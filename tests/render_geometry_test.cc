@@ -7,7 +7,6 @@
 // and the inside is the leg's body, away from the section's ends.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -89,11 +88,6 @@ LineStats MeasureOutline(const RenderedImage& img, const LegTruth& leg, int i) {
     for (int c = c0; c <= c1; ++c) coverage += static_cast<double>((px(c) - bg) / (leg_value - bg));
     const double edge = inward > 0 ? (c1 + 0.5) - coverage : (c0 - 0.5) + coverage;
     offsets.push_back((edge - cross) * std::abs(grad) * (inward > 0 ? 1 : -1));  // >0: the rendered edge lies inside
-    if (std::getenv("SGCAL_DEBUG_ROWS") && std::abs(offsets.back()) > 0.05) {
-      std::printf("  row %d cross %.3f offset %.4f:", fixed, cross, offsets.back());
-      for (int c = c0; c <= c1; ++c) std::printf(" %.4f", static_cast<double>(px(c)));
-      std::printf("\n");
-    }
   }
   LineStats s;
   s.rows = static_cast<int>(offsets.size());
@@ -130,10 +124,6 @@ TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
           const LineStats s = MeasureOutline(img, t, i);
           if (s.rows < 40) continue;  // mostly against other parts in this view
           ++lines;
-          if (std::getenv("SGCAL_DEBUG_GEOMETRY"))
-            std::printf("cam %zu pose %zu leg %d line %d: rows %d mean %.4f rms %.4f a=%.3f b=%.3f\n", c, k, leg, i,
-                        s.rows, s.mean_px, s.rms_px, t.image.lines_px[static_cast<size_t>(i)].x(),
-                        t.image.lines_px[static_cast<size_t>(i)].y());
           rows += s.rows;
           sum_mean += s.mean_px;
           worst_mean = std::max(worst_mean, std::abs(s.mean_px));

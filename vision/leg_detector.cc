@@ -99,6 +99,10 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     for (size_t i = 0; i < edges.size(); ++i) edges[i].p_px = Vec2(ideal[i].x, ideal[i].y);
   }
   const double cos_max = std::cos(o.max_angle_deg * M_PI / 180.0);
+  // The step fit samples intensities in the image as it is (not undistorted): only without distortion.
+  const bool refine = o.kind == DetectorKind::kModelStep && !k.has_distortion();
+  cv::Mat grey;
+  if (refine) image.convertTo(grey, CV_32F);
   const Eigen::Matrix3d Kt = k.K().transpose();
   std::vector<LegObservation> out;
   for (const PredictedLeg& leg : legs) {
@@ -133,10 +137,8 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         break;
       }
       LineFit f = *fit;
-      if (o.kind == DetectorKind::kModelStep && !k.has_distortion()) {
+      if (refine) {
         const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-        cv::Mat grey;
-        image.convertTo(grey, CV_32F);
         if (const auto step = RefineLineByStepFit(grey, f.line, from, to, o.step)) f.line = step->line;
       }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
