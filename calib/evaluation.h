@@ -12,6 +12,7 @@
 //   dE = |(dpsi, dtheta, dphi)|, the roll-pitch-yaw angles of R_gt^T R_id.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "scenes/identification.h"
@@ -35,5 +36,13 @@ struct AccuracySummary {
 AccuracySummary EvaluateAccuracy(const IdentificationParameters& ground_truth,
                                  const IdentificationParameters& model, const Platform& like,
                                  const std::vector<PerLeg<double>>& encoder_readings_m);
+
+}  // namespace sgcal
+
+namespace sgcal {
+
+// Encoder readings of `count` random poses of `platform`'s workspace (the
+// random_workspace box around home, seeded), for eq. 13-14.
+std::vector<PerLeg<double>> RandomAccuracyReadings(const Platform& platform, std::uint64_t seed, int count);
 
 }  // namespace sgcal

@@ -11,6 +11,8 @@
 #include "pipeline/evaluate_detector.h"
 #include "pipeline/render_command.h"
 #include "pipeline/scene_command.h"
+#include "pipeline/simulate_command.h"
+#include "pipeline/calibrate_command.h"
 #include "scenes/errors.h"
 
 #ifndef SGCAL_VERSION
@@ -36,6 +38,8 @@ int RunCli(int argc, char** argv) {
   AddRenderCommand(app);
   AddDetectCommand(app);
   AddEvaluateDetectorCommand(app);
+  AddCalibrateCommand(app);
+  AddSimulateCommand(app);
 
   try {
     app.parse(argc, argv);

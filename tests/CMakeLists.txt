@@ -14,6 +14,7 @@ add_executable(sgcal_tests
   line_fit_test.cc
   leg_detector_test.cc
   leg_projection_test.cc
+  paper_calibration_test.cc
   perturbation_test.cc
   pose_plan_test.cc
   random_test.cc

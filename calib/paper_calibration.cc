@@ -1,0 +1,211 @@
+#include "calib/paper_calibration.h"
+
+#include <chrono>
+#include <set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "scenes/errors.h"
+
+namespace sgcal {
+
+std::string CalibrationOptions::Validate() const {
+  if (min_poses_per_leg < 2) return fmt::format("min_poses_per_leg: expected >= 2, got {}", min_poses_per_leg);
+  if (std::string e = joint_centre.Validate(); !e.empty()) return e;
+  return solver.Validate();
+}
+
+std::string CalibrationSummary::BriefReport() const {
+  int joints = 0, clear = 0;
+  for (const PlacementReport& p : placements)
+    for (const JointCentreFit& f : p.joints) {
+      ++joints;
+      if (f.verdict == "no clearance" || f.verdict == "noise unknown") ++clear;
+    }
+  return fmt::format("method {} (axis point M_{}): {} placements, {} joint centres ({} without clearance), base RMS "
+                     "{:.2f} um, offsets RMS {:.2f} um, effector RMS {:.2f} um, {:.3f} s",
+                     method, ToString(axis_point), placements.size(), joints, clear, base.rms_m * 1e6,
+                     offsets.rms_m * 1e6, effector.rms_m * 1e6, seconds);
+}
+
+std::string CalibrationSummary::FullReport() const {
+  std::string s = BriefReport() + "\n";
+  s += "Step 1, joint centres in the camera frames (eq. 6) and joint-clearance check:\n";
+  for (const PlacementReport& p : placements) {
+    s += fmt::format("  placement {} ({}), {} poses, legs", p.placement, p.camera, p.poses);
+    for (int l : p.legs) s += fmt::format(" {}", l);
+    if (!p.legs_left_out.empty()) {
+      s += " (left out, seen too rarely:";
+      for (int l : p.legs_left_out) s += fmt::format(" {}", l);
+      s += ")";
+    }
+    s += "\n";
+    for (const JointCentreFit& f : p.joints) {
+      s += fmt::format("    A{}: {} poses, distance RMS {:.1f} um", f.leg, f.poses_used, f.rms_m * 1e6);
+      if (f.expected_rms_m > 0.0)
+        s += fmt::format(" (noise predicts {:.1f} um, ratio {:.2f})", f.expected_rms_m * 1e6, f.noise_ratio);
+      s += fmt::format(", condition {:.3g}: {}", f.condition, f.verdict);
+      if (!f.outlier_poses.empty()) {
+        s += "; outlier poses left out:";
+        for (int k : f.outlier_poses) s += fmt::format(" {}", k);
+      }
+      s += "\n";
+    }
+  }
+  s += "Step 2, base joints (eq. 7-9):\n  " + base.FullReport();
+  s += "Step 3, encoder offsets (eq. 10-11):\n  " + offsets.FullReport();
+  s += "        effector joints (eq. 6-9):\n  " + effector.FullReport();
+  return s;
+}
+
+void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene, const std::string& file) {
+  for (size_t f = 0; f < set.frames.size(); ++f) {
+    const FrameObservation& fr = set.frames[f];
+    const std::string fp = fmt::format("frames[{}]", f);
+    if (fr.camera_placement >= static_cast<int>(scene.cameras.size()))
+      throw InputError(file, fp + ".camera_placement",
+                       fmt::format("a placement of scene '{}' (0..{})", scene.name, scene.cameras.size() - 1),
+                       std::to_string(fr.camera_placement));
+    const Camera& cam = scene.cameras[static_cast<size_t>(fr.camera_placement)];
+    if (fr.camera != cam.name)
+      throw InputError(file, fp + ".camera",
+                       fmt::format("'{}' (placement {} of scene '{}')", cam.name, fr.camera_placement, scene.name),
+                       "'" + fr.camera + "'");
+  }
+}
+
+CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
+                                  const CalibrationOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (const std::string e = options.Validate(); !e.empty()) throw InputError("calibration options: " + e);
+  if (measurements.empty()) throw InputError("calibration: no observations");
+  CalibrationSummary out;
+  out.axis_point = options.axis_point;
+  out.initial = ParametersFromPlatform(a_priori);
+
+  // Step 1: A_j in each camera frame (eq. 6).
+  std::vector<OffsetPlacementData> offset_data;
+  std::vector<PairDistance> base_distances;
+  for (const PlacementMeasurements& pm : measurements) {
+    PlacementReport rep;
+    rep.placement = pm.placement;
+    rep.camera = pm.camera;
+    rep.poses = static_cast<int>(pm.poses.size());
+    OffsetPlacementData od;
+    od.placement = pm.placement;
+    od.poses = pm.poses;
+    for (int j = 1; j <= 6; ++j) {
+      std::vector<AxisMeasurement> axes;
+      std::vector<int> idx;
+      for (const PoseMeasurement& p : pm.poses)
+        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+          axes.push_back(*m);
+          idx.push_back(p.pose_index);
+        }
+      if (axes.empty()) continue;
+      if (static_cast<int>(axes.size()) < options.min_poses_per_leg) {
+        rep.legs_left_out.push_back(j);
+        for (PoseMeasurement& p : od.poses) p.legs[static_cast<size_t>(j - 1)].reset();
+        continue;
+      }
+      JointCentreFit fit = FitJointCentre(j, axes, idx, options.joint_centre);
+      // Outlier poses are left out of eq. 10-11 too.
+      for (int k : fit.outlier_poses)
+        for (PoseMeasurement& p : od.poses)
+          if (p.pose_index == k) p.legs[static_cast<size_t>(j - 1)].reset();
+      od.A_camera[static_cast<size_t>(j - 1)] = fit.centre;
+      rep.legs.push_back(j);
+      rep.joints.push_back(std::move(fit));
+    }
+    for (size_t a = 0; a < rep.joints.size(); ++a)
+      for (size_t b = a + 1; b < rep.joints.size(); ++b)
+        base_distances.push_back({rep.joints[a].leg, rep.joints[b].leg, pm.placement,
+                                  (rep.joints[a].centre - rep.joints[b].centre).norm()});
+    out.placements.push_back(std::move(rep));
+    offset_data.push_back(std::move(od));
+  }
+
+  // Step 2: base joints (eq. 7-9); the camera-frame centres settle the handedness.
+  std::vector<JointView> base_views;
+  for (const PlacementReport& p : out.placements) {
+    JointView view;
+    for (const JointCentreFit& f : p.joints) view.push_back({f.leg, f.centre});
+    base_views.push_back(std::move(view));
+  }
+  const PerLeg<Vec3> A = PlateFromDistances(base_distances, out.initial.A_in_base_id(), options.solver,
+                                            "base joints", &out.base, base_views);
+  // Step 3: offsets (eq. 10-11), then the effector joints.
+  const OffsetsResult off = SolveEncoderOffsets(offset_data, out.initial.q0_m(), options.solver);
+  out.offsets = off.summary;
+  const PerLeg<Vec3> B = PlateFromDistances(off.effector_distances, out.initial.B_in_effector_id(), options.solver,
+                                            "effector joints", &out.effector, off.effector_views);
+  const PlateParameters pa = PlateParametersFromJoints(A), pb = PlateParametersFromJoints(B);
+  for (int i = 0; i < 12; ++i) {
+    out.identified[i] = pa[static_cast<size_t>(i)];
+    out.identified[12 + i] = pb[static_cast<size_t>(i)];
+  }
+  for (int j = 0; j < 6; ++j) out.identified[24 + j] = off.q0_m[static_cast<size_t>(j)];
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+namespace {
+nlohmann::json StepJson(const StepSummary& s) {
+  return {{"name", s.name},
+          {"parameters", s.parameters},
+          {"residuals", s.residuals},
+          {"initial_cost", s.initial_cost},
+          {"final_cost", s.final_cost},
+          {"iterations", s.iterations},
+          {"converged", s.converged},
+          {"termination", s.termination},
+          {"rms_m", s.rms_m},
+          {"rank", s.rank},
+          {"condition", s.condition},
+          {"std_m", s.std_m},
+          {"outliers", s.outliers},
+          {"seconds", s.seconds}};
+}
+}  // namespace
+
+std::string CalibrationResultJson(const CalibrationSummary& s) {
+  using nlohmann::json;
+  json params = json::object(), initial = json::object();
+  for (int i = 0; i < kNumParameters; ++i) {
+    params[ParameterNames()[static_cast<size_t>(i)]] = s.identified[i];
+    initial[ParameterNames()[static_cast<size_t>(i)]] = s.initial[i];
+  }
+  json placements = json::array();
+  for (const PlacementReport& p : s.placements) {
+    json joints = json::array();
+    for (const JointCentreFit& f : p.joints)
+      joints.push_back({{"leg", f.leg},
+                        {"A_camera", {f.centre.x(), f.centre.y(), f.centre.z()}},
+                        {"poses_used", f.poses_used},
+                        {"outlier_poses", f.outlier_poses},
+                        {"rms_m", f.rms_m},
+                        {"expected_rms_m", f.expected_rms_m},
+                        {"noise_ratio", f.noise_ratio},
+                        {"condition", f.condition},
+                        {"verdict", f.verdict}});
+    placements.push_back({{"placement", p.placement},
+                          {"camera", p.camera},
+                          {"poses", p.poses},
+                          {"legs", p.legs},
+                          {"legs_left_out", p.legs_left_out},
+                          {"joint_centres", joints}});
+  }
+  const json root = {{"format", "sgcal-calibration"},
+                     {"version", 1},
+                     {"method", s.method},
+                     {"axis_point", ToString(s.axis_point)},
+                     {"parameters", params},
+                     {"initial_parameters", initial},
+                     {"steps", {{"base", StepJson(s.base)}, {"offsets", StepJson(s.offsets)}, {"effector", StepJson(s.effector)}}},
+                     {"placements", placements},
+                     {"seconds", s.seconds}};
+  return root.dump(2) + "\n";
+}
+
+}  // namespace sgcal

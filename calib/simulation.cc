@@ -1,0 +1,220 @@
+#include "calib/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <thread>
+#include <chrono>
+#include <condition_variable>
+
+#include <fmt/format.h>
+
+#include "calib/evaluation.h"
+#include "render/leg_projection.h"
+#include "scenes/errors.h"
+#include "scenes/pose_plan.h"
+#include "scenes/random.h"
+
+namespace sgcal {
+namespace {
+
+constexpr std::uint64_t kPerturbStream = 0x5150'0001;
+constexpr std::uint64_t kPoseStream = 0x5150'0002;
+constexpr std::uint64_t kAxisNoiseStream = 0x5150'0003;
+constexpr std::uint64_t kEncoderStream = 0x5150'0004;
+constexpr std::uint64_t kAccuracyStream = 0x5150'0005;
+
+std::uint64_t TrialSeed(std::uint64_t seed, std::uint64_t stream, int trial) {
+  return CounterHash(seed, stream, static_cast<std::uint64_t>(trial));
+}
+
+Vec3 DirectionFromAngles(double psi, double theta) {
+  return Vec3(std::cos(theta) * std::cos(psi), std::cos(theta) * std::sin(psi), std::sin(theta));
+}
+
+}  // namespace
+
+std::string SimulationOptions::Validate() const {
+  if (reading != "deg" && reading != "rad") return fmt::format("reading: expected deg or rad, got '{}'", reading);
+  if (trials < 1 || trials > 100000) return fmt::format("trials: expected 1..100000, got {}", trials);
+  if (shots < 1 || shots > 1000) return fmt::format("shots: expected 1..1000, got {}", shots);
+  if (!(encoder_noise_m >= 0.0)) return fmt::format("encoder noise: expected >= 0 m, got {}", encoder_noise_m);
+  if (accuracy_poses < 1) return fmt::format("accuracy poses: expected >= 1, got {}", accuracy_poses);
+  if (threads < 1 || threads > 256) return fmt::format("threads: expected 1..256, got {}", threads);
+  const double vals[] = {noise.psi, noise.theta, noise.x_mls_m, noise.z_mls_m, noise.x_msvd_m, noise.y_msvd_m, noise.z_msvd_m};
+  for (double v : vals)
+    if (!(v >= 0.0 && std::isfinite(v))) return fmt::format("noise: expected finite standard deviations >= 0, got {}", v);
+  if (std::string e = a_priori.Validate(); !e.empty()) return e;
+  return calibration.Validate();
+}
+
+const std::array<double, kNumParameters>& PaperTable2Gains() {
+  static const std::array<double, kNumParameters> g = {
+      0.888, 0.952, 0.419, 0.889, 0.922, 0.917, 0.652, 0.927, 0.936, 0.939, 0.838, 0.339,   // A
+      0.897, 0.894, 0.632, 0.935, 0.935, 0.914, 0.638, 0.950, 0.939, 0.932, 0.944, -3.00,   // B
+      0.910, 0.971, 0.933, 0.563, 0.952, 0.836};                                          // q0
+  return g;
+}
+
+TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const SimulationOptions& o) {
+  TrialResult r;
+  r.trial = trial;
+  const Platform& truth = scene.platform;
+  r.ground_truth = ParametersFromPlatform(truth);
+  try {
+    r.a_priori = PerturbPlatform(truth, TrialSeed(seed, kPerturbStream, trial), o.a_priori);
+    r.initial = ParametersFromPlatform(*r.a_priori);
+    const std::vector<Iso3> poses = ResolvePosePlan(truth, scene.pose_plan, TrialSeed(seed, kPoseStream, trial));
+    const double angle_unit = o.reading == "deg" ? std::numbers::pi / 180.0 : 1.0;
+    const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
+    Rng axis_rng(TrialSeed(seed, kAxisNoiseStream, trial), 0);
+    Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
+    r.observations.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", o.reading);
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      const Camera& cam = scene.cameras[c];
+      const Iso3 T_camera_base = cam.T_camera_base();
+      for (size_t k = 0; k < poses.size(); ++k) {
+        const LegState legs = InverseKinematics(truth, poses[k]);
+        for (int shot = 0; shot < o.shots; ++shot) {
+          FrameObservation f;
+          f.id = fmt::format("{}_p{:03d}_s{}", cam.name, k, shot);
+          f.camera = cam.name;
+          f.camera_placement = static_cast<int>(c);
+          f.pose_index = static_cast<int>(k);
+          f.shot_index = shot;
+          for (size_t j = 0; j < 6; ++j) f.encoder_readings_m[j] = legs.encoder_m[j] + enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m);
+          for (int leg : cam.observed_legs) {
+            const size_t j = static_cast<size_t>(leg - 1);
+            const Vec3 A = T_camera_base * truth.A_in_base(leg - 1);
+            const Vec3 u = T_camera_base.linear() * legs.u_in_base[j];
+            LegAxisObservation ob;
+            ob.leg = leg;
+            const double psi = std::atan2(u.y(), u.x()), theta = std::asin(std::clamp(u.z(), -1.0, 1.0));
+            const double dpsi = s_psi * axis_rng.Normal(), dtheta = s_theta * axis_rng.Normal();
+            ob.u_camera = DirectionFromAngles(psi + dpsi, theta + dtheta);
+            const Vec3 a = std::cos(theta) * Vec3(-std::sin(psi), std::cos(psi), 0.0);
+            const Vec3 b(-std::sin(theta) * std::cos(psi), -std::sin(theta) * std::sin(psi), std::cos(theta));
+            ob.u_covariance = s_psi * s_psi * a * a.transpose() + s_theta * s_theta * b * b.transpose();
+            const Vec3 M_svd = A - A.dot(u) * u;
+            ob.M_svd = M_svd + Vec3(o.noise.x_msvd_m * axis_rng.Normal(), o.noise.y_msvd_m * axis_rng.Normal(),
+                                    o.noise.z_msvd_m * axis_rng.Normal());
+            ob.M_svd_covariance = Vec3(o.noise.x_msvd_m, o.noise.y_msvd_m, o.noise.z_msvd_m).cwiseAbs2().asDiagonal();
+            const double nx = axis_rng.Normal(), nz = axis_rng.Normal();
+            if (std::abs(u.y()) > 1e-9) {
+              const Vec3 M_ls = A - (A.y() / u.y()) * u;
+              ob.M_ls = Vec3(M_ls.x() + o.noise.x_mls_m * nx, 0.0, M_ls.z() + o.noise.z_mls_m * nz);
+              ob.M_ls_covariance = Vec3(o.noise.x_mls_m, 0.0, o.noise.z_mls_m).cwiseAbs2().asDiagonal();
+            }
+            // Outlines consistent with the noisy axis (u, chosen M), for complete files.
+            if (const auto img = ProjectLeg(cam.intrinsics, ob.M(o.calibration.axis_point), ob.u_camera,
+                                            truth.leg().radius_m, -0.01, 0.01)) {
+              ob.h_camera = {img->h_camera[0], img->h_camera[1]};
+              ob.lines_px = {img->lines_px[0], img->lines_px[1]};
+            }
+            f.legs.push_back(std::move(ob));
+          }
+          r.observations.frames.push_back(std::move(f));
+        }
+      }
+    }
+    const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");
+    r.calibration = CalibratePaper(grouped, *r.a_priori, o.calibration);
+    r.identified = r.calibration.identified;
+    const auto readings = RandomAccuracyReadings(truth, TrialSeed(seed, kAccuracyStream, trial), o.accuracy_poses);
+    const AccuracySummary before = EvaluateAccuracy(r.ground_truth, r.initial, truth, readings);
+    const AccuracySummary after = EvaluateAccuracy(r.ground_truth, r.identified, truth, readings);
+    if (after.poses == 0 || before.poses == 0)
+      throw RunError("forward kinematics failed on every accuracy pose (eq. 13-14)");
+    r.position_error_before_m = before.mean_position_error_m;
+    r.position_error_after_m = after.mean_position_error_m;
+    r.orientation_error_before_rad = before.mean_orientation_error_rad;
+    r.orientation_error_after_rad = after.mean_orientation_error_rad;
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.ok = false;
+    r.error = e.what();
+  }
+  return r;
+}
+
+ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& o,
+                             const std::function<void(const TrialResult&)>& on_trial,
+                             const std::function<void(int, int)>& progress) {
+  if (const std::string e = o.Validate(); !e.empty()) throw InputError("simulation options: " + e);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::optional<TrialResult>> results(static_cast<size_t>(o.trials));
+  std::mutex mu;
+  int next = 0, done = 0, reported = 0;
+  std::condition_variable cv;
+  auto worker = [&] {
+    for (;;) {
+      int t;
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (next >= o.trials) return;
+        t = next++;
+      }
+      TrialResult tr = RunTrial(scene, seed, t, o);
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        results[static_cast<size_t>(t)] = std::move(tr);
+        ++done;
+      }
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < std::min(o.threads, o.trials); ++i) pool.emplace_back(worker);
+  ReadingSummary s;
+  s.reading = o.reading;
+  std::array<std::vector<double>, kNumParameters> gains;
+  std::array<double, kNumParameters> abs_err{};
+  // Consume in trial order as results arrive (progress and callbacks on this thread).
+  while (reported < o.trials) {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.wait(lock, [&] { return results[static_cast<size_t>(reported)].has_value(); });
+    TrialResult tr = std::move(*results[static_cast<size_t>(reported)]);
+    results[static_cast<size_t>(reported)].reset();
+    const int finished = done;
+    lock.unlock();
+    if (tr.ok) {
+      ++s.trials_ok;
+      for (int i = 0; i < kNumParameters; ++i) {
+        gains[static_cast<size_t>(i)].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
+        abs_err[static_cast<size_t>(i)] += std::abs(tr.identified[i] - tr.ground_truth[i]);
+      }
+      s.position_error_before_m += tr.position_error_before_m;
+      s.position_error_after_m += tr.position_error_after_m;
+      s.orientation_error_before_rad += tr.orientation_error_before_rad;
+      s.orientation_error_after_rad += tr.orientation_error_after_rad;
+    } else {
+      ++s.trials_failed;
+      if (s.failures.size() < 5) s.failures.push_back(fmt::format("trial {}: {}", tr.trial, tr.error));
+    }
+    if (on_trial) on_trial(tr);
+    ++reported;
+    if (progress) progress(std::max(finished, reported), o.trials);
+  }
+  for (std::thread& t : pool) t.join();
+  if (s.trials_ok > 0) {
+    const double n = s.trials_ok;
+    for (size_t i = 0; i < static_cast<size_t>(kNumParameters); ++i) {
+      std::vector<double>& g = gains[i];
+      double sum = 0.0;
+      for (double v : g) sum += v;
+      s.parameters[i].mean_gain = sum / n;
+      std::sort(g.begin(), g.end());
+      s.parameters[i].median_gain = g.size() % 2 ? g[g.size() / 2] : 0.5 * (g[g.size() / 2 - 1] + g[g.size() / 2]);
+      s.parameters[i].mean_abs_error_m = abs_err[i] / n;
+    }
+    s.position_error_before_m /= n;
+    s.position_error_after_m /= n;
+    s.orientation_error_before_rad /= n;
+    s.orientation_error_after_rad /= n;
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace sgcal

@@ -1,0 +1,89 @@
+// The paper's simulation study (section 4.3.2-4.3.3): noise injected directly
+// on the measured leg axes instead of rendering images.
+//
+// One trial, for a scene whose platform is the ground truth ("model"):
+//  - a priori parameters = model + uniform noise of half-width 2 mm on each
+//    of the 30 parameters (PerturbPlatform);
+//  - 15 poses with extreme leg lengths (the scene's pose plan, reseeded);
+//  - for every placement, pose and shot (3) and every leg the placement
+//    sees: the true axis (u, M_ls, M_svd) in the camera frame plus white
+//    noise with Table 1's standard deviations (psi, theta on u, where
+//    u = (cos th cos psi, cos th sin psi, sin th); x, z on M_ls; x, y, z on
+//    M_svd) and encoder readings with uniform noise of half-width 3 um;
+//  - the paper's identification (CalibratePaper), calibration gains (eq. 12)
+//    and end-effector errors before and after (eq. 13-14) over ten random poses.
+// Table 1 prints its angles in rad; `reading` says whether to take them as
+// printed ("rad") or as degrees ("deg").
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/paper_calibration.h"
+#include "scenes/perturbation.h"
+#include "scenes/scene.h"
+
+namespace sgcal {
+
+// Table 1 of the paper: upper bounds of the measurement standard deviations.
+struct AxisNoise {
+  double psi = 0.05, theta = 0.06;               // as printed (unit per `reading`)
+  double x_mls_m = 0.05e-3, z_mls_m = 0.1e-3;
+  double x_msvd_m = 0.05e-3, y_msvd_m = 0.70e-3, z_msvd_m = 0.26e-3;
+};
+
+struct SimulationOptions {
+  std::string reading = "deg";      // "deg" | "rad": unit of Table 1's angles
+  AxisNoise noise;
+  int trials = 100;
+  int shots = 3;
+  double encoder_noise_m = 3e-6;    // uniform half-width
+  PerturbationOptions a_priori;     // 2 mm uniform
+  int accuracy_poses = 10;          // random poses for eq. 13-14
+  CalibrationOptions calibration;
+  int threads = 2;
+  std::string Validate() const;
+};
+
+struct TrialResult {
+  int trial = 0;
+  bool ok = false;
+  std::string error;                       // why it failed
+  IdentificationParameters ground_truth, initial, identified;
+  double position_error_before_m = 0.0, position_error_after_m = 0.0;
+  double orientation_error_before_rad = 0.0, orientation_error_after_rad = 0.0;
+  CalibrationSummary calibration;
+  ObservationSet observations;             // the injected observations
+  std::optional<Platform> a_priori;        // for --save-observations
+};
+
+struct ParameterStats {
+  double mean_gain = 0.0, median_gain = 0.0, mean_abs_error_m = 0.0;
+};
+
+struct ReadingSummary {
+  std::string reading;
+  int trials_ok = 0, trials_failed = 0;
+  std::array<ParameterStats, kNumParameters> parameters{};
+  double position_error_before_m = 0.0, position_error_after_m = 0.0;
+  double orientation_error_before_rad = 0.0, orientation_error_after_rad = 0.0;
+  double seconds = 0.0;
+  std::vector<std::string> failures;       // first few trial errors
+};
+
+// One trial, deterministic in (scene, seed, trial).
+TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const SimulationOptions& options);
+
+// All trials in parallel (bytes independent of the thread count);
+// `on_trial(trial_result)` is called in trial order from the calling thread.
+ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const SimulationOptions& options,
+                             const std::function<void(const TrialResult&)>& on_trial = {},
+                             const std::function<void(int, int)>& progress = {});
+
+// The paper's Table 2 (fractions) and section 4.3.3 figures.
+const std::array<double, kNumParameters>& PaperTable2Gains();
+
+}  // namespace sgcal

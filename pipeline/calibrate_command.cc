@@ -1,0 +1,86 @@
+#include "pipeline/calibrate_command.h"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "pipeline/log.h"
+#include "render/image_io.h"
+#include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/scene_yaml.h"
+
+namespace sgcal {
+namespace {
+
+struct CalibrateArgs {
+  std::string observations, scene_file, out, axis_point = "ls", loss = "none";
+  double loss_scale_um = 100.0;
+  int max_iterations = 200;
+  double outlier_threshold = 5.0;
+  bool full_report = false;
+};
+
+void RunCalibrate(const CalibrateArgs& a) {
+  const Scene scene = a.scene_file.empty() ? DefaultScene() : LoadSceneFile(a.scene_file);
+  CalibrationOptions o;
+  o.axis_point = ParseAxisPoint(a.axis_point);
+  o.solver.loss = a.loss;
+  o.solver.loss_scale_m = a.loss_scale_um * 1e-6;
+  o.solver.max_iterations = a.max_iterations;
+  o.joint_centre.outlier_threshold = a.outlier_threshold;
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
+  LogInfo("calibrating from {} with the a priori model of scene '{}' (method paper, axis point M_{})", a.observations,
+          scene.name, a.axis_point);
+  const CalibrationSummary s = CalibrateObservationsFile(a.observations, scene, o);
+  if (a.full_report)
+    std::fprintf(stderr, "%s", s.FullReport().c_str());
+  else
+    LogDebug("{}", s.FullReport());
+  WriteTextFileAtomic(a.out, CalibrationResultJson(s));
+  std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
+  for (const PlacementReport& p : s.placements)
+    for (const JointCentreFit& f : p.joints)
+      if (f.verdict == "clearance" || f.verdict == "possible clearance" || !f.outlier_poses.empty())
+        std::printf("  placement %d, joint A%d: %s (distance RMS %.1f um, noise predicts %.1f um)%s\n", p.placement, f.leg,
+                    f.verdict.c_str(), f.rms_m * 1e6, f.expected_rms_m * 1e6,
+                    f.outlier_poses.empty() ? "" : fmt::format(", {} outlier poses left out", f.outlier_poses.size()).c_str());
+}
+
+}  // namespace
+
+CalibrationSummary CalibrateObservationsFile(const std::string& file, const Scene& scene, const CalibrationOptions& o) {
+  const ObservationSet set = LoadObservations(file);
+  CheckObservationsAgainstScene(set, scene, file);
+  const auto grouped = GroupByPose(set, o.axis_point, file);
+  return CalibratePaper(grouped, scene.platform, o);
+}
+
+void AddCalibrateCommand(CLI::App& app) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Identify the 30 kinematic parameters (Table 2, identification frames) from leg observations with the paper's "
+      "method: joint centres per camera (eq. 6) with a joint-clearance check, base joints from distances (eq. 7-9), "
+      "encoder offsets (eq. 10-11), effector joints. The a priori model comes from --scene.");
+  cmd->add_option("--observations", a->observations, "Observations file (sgcal-observations JSON)")->required();
+  cmd->add_option("--scene", a->scene_file, "Scene with the a priori model and camera placements (default: built-in 'deltalab')");
+  cmd->add_option("--out", a->out, "Result file to write (sgcal-calibration JSON)")->required();
+  cmd->add_option("--axis-point", a->axis_point, "Axis point fed to eq. 6: ls (default, M_LS) or svd (M_SVD)")
+      ->check(CLI::IsMember({"ls", "svd"}));
+  cmd->add_option("--loss", a->loss, "Robust loss for eq. 9 and 11: none (default), huber or cauchy")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  cmd->add_option("--loss-scale-um", a->loss_scale_um, "Where the robust loss bends, in micrometres (default 100)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-iterations", a->max_iterations, "Solver iteration limit per start (default 200)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--outlier-threshold", a->outlier_threshold,
+                  "Eq. 6: axes farther than this many sigmas from the joint centre are reported and left out (default 5, 0 keeps all)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--full-report", a->full_report, "Print every step's full report on stderr");
+  cmd->callback([a] { RunCalibrate(*a); });
+}
+
+}  // namespace sgcal
