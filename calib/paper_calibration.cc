@@ -165,7 +165,7 @@ nlohmann::json StepJson(const StepSummary& s) {
           {"condition", s.condition},
           {"std_m", s.std_m},
           {"outliers", s.outliers},
-          {"seconds", s.seconds}};
+          {"notes", s.notes}};
 }
 }  // namespace
 
@@ -203,8 +203,7 @@ std::string CalibrationResultJson(const CalibrationSummary& s) {
                      {"parameters", params},
                      {"initial_parameters", initial},
                      {"steps", {{"base", StepJson(s.base)}, {"offsets", StepJson(s.offsets)}, {"effector", StepJson(s.effector)}}},
-                     {"placements", placements},
-                     {"seconds", s.seconds}};
+                     {"placements", placements}};
   return root.dump(2) + "\n";
 }
 

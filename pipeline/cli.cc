@@ -13,6 +13,7 @@
 #include "pipeline/scene_command.h"
 #include "pipeline/simulate_command.h"
 #include "pipeline/calibrate_command.h"
+#include "pipeline/run_command.h"
 #include "scenes/errors.h"
 
 #ifndef SGCAL_VERSION
@@ -39,6 +40,7 @@ int RunCli(int argc, char** argv) {
   AddDetectCommand(app);
   AddEvaluateDetectorCommand(app);
   AddCalibrateCommand(app);
+  AddRunCommand(app);
   AddSimulateCommand(app);
 
   try {
