@@ -84,7 +84,7 @@ ObservationSet LoadObservations(const std::string& path) {
   json root;
   try {
     root = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers out of range (1e999)
     throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
   const Reader r{path};
@@ -188,7 +188,8 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
   struct Acc {
     Vec3 u = Vec3::Zero(), M = Vec3::Zero();
     Eigen::Matrix3d cu = Eigen::Matrix3d::Zero(), cm = Eigen::Matrix3d::Zero();
-    int n = 0;
+    Vec3 h1 = Vec3::Zero(), h2 = Vec3::Zero();
+    int n = 0, nh = 0;
   };
   struct PoseAcc {
     PerLeg<double> q{};
@@ -214,6 +215,11 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
       a.M += o.M(which);
       a.cu += o.u_covariance;
       a.cm += o.M_covariance(which);
+      if (o.h_camera.size() == 2) {
+        a.h1 += o.h_camera[0].normalized();
+        a.h2 += o.h_camera[1].normalized();
+        ++a.nh;
+      }
       ++a.n;
     }
   }
@@ -236,6 +242,10 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
         am.u_covariance = a.cu / (static_cast<double>(a.n) * a.n);
         am.M_covariance = a.cm / (static_cast<double>(a.n) * a.n);
         am.shots = a.n;
+        if (a.nh == a.n) {
+          am.h = {a.h1.normalized(), a.h2.normalized()};
+          am.has_h = true;
+        }
         m.legs[j] = am;
       }
       pm.poses.push_back(m);

@@ -8,6 +8,7 @@
 // divided by the number of shots.
 #pragma once
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -72,6 +73,10 @@ struct AxisMeasurement {
   Vec3 M = Vec3::Zero();
   Eigen::Matrix3d u_covariance = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d M_covariance = Eigen::Matrix3d::Zero();
+  // Interpretation-plane normals of the two outlines (h1.M = +R, h2.M = -R),
+  // mean over the shots, when the observations carry them.
+  std::array<Vec3, 2> h{Vec3::Zero(), Vec3::Zero()};
+  bool has_h = false;
   int shots = 0;
 };
 

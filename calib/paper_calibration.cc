@@ -11,12 +11,15 @@
 namespace sgcal {
 
 std::string CalibrationOptions::Validate() const {
+  if (method != "paper" && method != "ml") return fmt::format("method: expected paper or ml, got '{}'", method);
+  if (std::string e = ml.Validate(); !e.empty()) return e;
   if (min_poses_per_leg < 2) return fmt::format("min_poses_per_leg: expected >= 2, got {}", min_poses_per_leg);
   if (std::string e = joint_centre.Validate(); !e.empty()) return e;
   return solver.Validate();
 }
 
 std::string CalibrationSummary::BriefReport() const {
+  if (ml) return ml->BriefReport() + fmt::format(", {:.3f} s", seconds);
   int joints = 0, clear = 0;
   for (const PlacementReport& p : placements)
     for (const JointCentreFit& f : p.joints) {
@@ -31,6 +34,11 @@ std::string CalibrationSummary::BriefReport() const {
 
 std::string CalibrationSummary::FullReport() const {
   std::string s = BriefReport() + "\n";
+  if (ml) {
+    s += "  " + ml->solve.FullReport();
+    s += fmt::format("  plane sigma used {:.2f} um\n", ml->sigma_plane_m * 1e6);
+    return s;
+  }
   s += "Step 1, joint centres in the camera frames (eq. 6) and joint-clearance check:\n";
   for (const PlacementReport& p : placements) {
     s += fmt::format("  placement {} ({}), {} poses, legs", p.placement, p.camera, p.poses);
@@ -150,6 +158,22 @@ CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& meas
   return out;
 }
 
+CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
+                             const CalibrationOptions& options) {
+  if (const std::string e = options.Validate(); !e.empty()) throw InputError("calibration options: " + e);
+  if (options.method == "paper") return CalibratePaper(measurements, a_priori, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (measurements.empty()) throw InputError("calibration: no observations");
+  CalibrationSummary out;
+  out.method = "ml";
+  out.axis_point = options.axis_point;
+  out.initial = ParametersFromPlatform(a_priori);
+  out.ml = CalibrateBundleAdjustment(measurements, a_priori, options.ml);
+  out.identified = out.ml->identified;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
 namespace {
 nlohmann::json StepJson(const StepSummary& s) {
   return {{"name", s.name},
@@ -202,9 +226,18 @@ std::string CalibrationResultJson(const CalibrationSummary& s) {
                      {"axis_point", ToString(s.axis_point)},
                      {"parameters", params},
                      {"initial_parameters", initial},
-                     {"steps", {{"base", StepJson(s.base)}, {"offsets", StepJson(s.offsets)}, {"effector", StepJson(s.effector)}}},
+                     {"steps", s.ml ? json{{"ml", StepJson(s.ml->solve)}}
+                                    : json{{"base", StepJson(s.base)}, {"offsets", StepJson(s.offsets)}, {"effector", StepJson(s.effector)}}},
                      {"placements", placements}};
-  return root.dump(2) + "\n";
+  json out = root;
+  if (s.ml) {
+    json stds = json::object();
+    for (int i = 0; i < kNumParameters; ++i) stds[ParameterNames()[static_cast<size_t>(i)]] = s.ml->std_m[static_cast<size_t>(i)];
+    out["predicted_std_m"] = stds;
+    out["plane_rms_m"] = s.ml->plane_rms_m;
+    out["length_rms_m"] = s.ml->length_rms_m;
+  }
+  return out.dump(2) + "\n";
 }
 
 }  // namespace sgcal

@@ -11,9 +11,11 @@
 // mirror ambiguity. Output: the 30 parameters of Table 2.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "calib/bundle_adjustment.h"
 #include "calib/encoder_offsets.h"
 #include "calib/joint_centre.h"
 #include "calib/observations.h"
@@ -24,6 +26,8 @@
 namespace sgcal {
 
 struct CalibrationOptions {
+  std::string method = "paper";           // "paper" (sections 3.2-3.3) or "ml" (calib/bundle_adjustment.h)
+  BundleAdjustmentOptions ml;
   AxisPoint axis_point = AxisPoint::kLs;  // which point of eq. 5 feeds eq. 6 (Table 1: LS is the better one)
   int min_poses_per_leg = 3;              // a leg seen at fewer poses of a placement is left out of Q_alpha
   JointCentreOptions joint_centre;
@@ -49,6 +53,7 @@ struct CalibrationSummary {
   StepSummary effector;   // eq. 9 for the effector
   IdentificationParameters initial;     // a priori
   IdentificationParameters identified;
+  std::optional<BundleAdjustmentSummary> ml;  // method "ml"
   double seconds = 0.0;
   std::string BriefReport() const;
   std::string FullReport() const;
@@ -58,6 +63,10 @@ struct CalibrationSummary {
 // (naming what is missing), RunError when a solve fails.
 CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                                   const CalibrationOptions& options);
+
+// Dispatches on options.method.
+CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
+                             const CalibrationOptions& options);
 
 // Observations against a scene: placements must exist and carry that
 // placement's camera name. InputError naming the frame otherwise.

@@ -224,9 +224,9 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
     const auto& it = cs.iterations;
     const size_t back = std::max<size_t>(1, it.size() / 5);
     const double c_old = it.size() > back ? it[it.size() - 1 - back].cost : cs.initial_cost;
-    if (c_old - cs.final_cost <= 1e-2 * c_old + 1e-30) {
+    if (c_old - cs.final_cost <= 5e-2 * c_old + 1e-30) {
       s.converged = true;
-      s.notes += "; stalled in a flat valley (cost change < 1 % over the last 20 % of the iterations): the plate is nearly "
+      s.notes += "; stalled in a flat valley (cost change < 5 % over the last 20 % of the iterations): the plate is nearly "
                  "planar and z2, z4, z6 are fixed by the distances only to second order";
     }
   }

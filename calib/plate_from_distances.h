@@ -77,7 +77,7 @@ struct PairDistanceResidual {
 struct SolverOptions {
   std::string loss = "none";     // none | huber | cauchy
   double loss_scale_m = 1e-4;    // where the robust loss starts to bend
-  int max_iterations = 200;
+  int max_iterations = 500;
   std::string Validate() const;
 };
 

@@ -16,9 +16,9 @@ namespace sgcal {
 namespace {
 
 struct CalibrateArgs {
-  std::string observations, scene_file, out, axis_point = "ls", loss = "none";
+  std::string observations, scene_file, out, axis_point = "ls", loss = "none", method = "paper";
   double loss_scale_um = 100.0;
-  int max_iterations = 200;
+  int max_iterations = 500;
   double outlier_threshold = 5.0;
   bool full_report = false;
 };
@@ -26,14 +26,15 @@ struct CalibrateArgs {
 void RunCalibrate(const CalibrateArgs& a) {
   const Scene scene = a.scene_file.empty() ? DefaultScene() : LoadSceneFile(a.scene_file);
   CalibrationOptions o;
+  o.method = a.method;
   o.axis_point = ParseAxisPoint(a.axis_point);
   o.solver.loss = a.loss;
   o.solver.loss_scale_m = a.loss_scale_um * 1e-6;
   o.solver.max_iterations = a.max_iterations;
   o.joint_centre.outlier_threshold = a.outlier_threshold;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
-  LogInfo("calibrating from {} with the a priori model of scene '{}' (method paper, axis point M_{})", a.observations,
-          scene.name, a.axis_point);
+  LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
+          scene.name, a.method, a.axis_point);
   const CalibrationSummary s = CalibrateObservationsFile(a.observations, scene, o);
   if (a.full_report)
     std::fprintf(stderr, "%s", s.FullReport().c_str());
@@ -55,7 +56,11 @@ CalibrationSummary CalibrateObservationsFile(const std::string& file, const Scen
   const ObservationSet set = LoadObservations(file);
   CheckObservationsAgainstScene(set, scene, file);
   const auto grouped = GroupByPose(set, o.axis_point, file);
-  return CalibratePaper(grouped, scene.platform, o);
+  try {
+    return Calibrate(grouped, scene.platform, o);
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());  // too little data for the identifiability conditions
+  }
 }
 
 void AddCalibrateCommand(CLI::App& app) {
@@ -68,13 +73,17 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_option("--observations", a->observations, "Observations file (sgcal-observations JSON)")->required();
   cmd->add_option("--scene", a->scene_file, "Scene with the a priori model and camera placements (default: built-in 'deltalab')");
   cmd->add_option("--out", a->out, "Result file to write (sgcal-calibration JSON)")->required();
+  cmd->add_option("--method", a->method,
+                  "paper (default: sections 3.2-3.3, through the axes) or ml (maximum likelihood on the outline planes "
+                  "and leg lengths, docs/calibration.md)")
+      ->check(CLI::IsMember({"paper", "ml"}));
   cmd->add_option("--axis-point", a->axis_point, "Axis point fed to eq. 6: ls (default, M_LS) or svd (M_SVD)")
       ->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--loss", a->loss, "Robust loss for eq. 9 and 11: none (default), huber or cauchy")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale-um", a->loss_scale_um, "Where the robust loss bends, in micrometres (default 100)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-iterations", a->max_iterations, "Solver iteration limit per start (default 200)")
+  cmd->add_option("--max-iterations", a->max_iterations, "Solver iteration limit per start (default 500)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--outlier-threshold", a->outlier_threshold,
                   "Eq. 6: axes farther than this many sigmas from the joint centre are reported and left out (default 5, 0 keeps all)")

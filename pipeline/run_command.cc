@@ -35,7 +35,8 @@ constexpr std::uint64_t kAprioriStream = 0x52554e01;
 constexpr std::uint64_t kAccuracyStream = 0x52554e02;
 
 struct RunArgs {
-  std::string scene_file, out = "sgcal-run", expect, detector = "devernay", axis_point = "ls", shading = "photoreal";
+  std::string scene_file, out = "sgcal-run", expect, detector = "devernay", axis_point = "ls", shading = "photoreal",
+      methods = "ml,paper";
   std::optional<std::uint64_t> seed;
   int shots = 3, samples = 16, threads = 2, accuracy_poses = 10;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
@@ -89,23 +90,17 @@ void RunRun(const RunArgs& a) {
                                                FrameProgress("detected"));
   const double detect_s = Seconds(t0);
   LogInfo("run: {}", detected.BriefReport());
-  // 3. Calibrate.
-  CalibrationOptions co;
-  co.axis_point = ParseAxisPoint(a.axis_point);
-  t0 = std::chrono::steady_clock::now();
-  const CalibrationSummary cal = CalibrateObservationsFile(out.file("observations.json"), a_priori, co);
-  const double calibrate_s = Seconds(t0);
-  LogDebug("{}", cal.FullReport());
-  WriteTextFileAtomic(out.file("calibration.json"), CalibrationResultJson(cal));
-  // 4. Evaluate against the truth.
+  // 3. Calibrate, with each method asked for (the first one is the report's).
+  std::vector<std::string> methods;
+  {
+    std::stringstream ss(a.methods);
+    for (std::string m; std::getline(ss, m, ',');)
+      if (!m.empty()) methods.push_back(m);
+  }
   const IdentificationParameters gt = ParametersFromPlatform(scene.platform);
   const auto readings = RandomAccuracyReadings(scene.platform, CounterHash(scene.seed, kAccuracyStream, 0), a.accuracy_poses);
-  const AccuracySummary before = EvaluateAccuracy(gt, cal.initial, scene.platform, readings);
-  const AccuracySummary after = EvaluateAccuracy(gt, cal.identified, scene.platform, readings);
-  const double total_s = Seconds(t_start);
   json report = {{"format", "sgcal-report"},
                  {"version", 1},
-                 {"method", cal.method},
                  {"scene", scene.name},
                  {"seed", scene.seed},
                  {"detector", a.detector},
@@ -114,19 +109,47 @@ void RunRun(const RunArgs& a) {
                  {"samples_per_pixel", a.samples},
                  {"perturbation_m", perturbation.size_m},
                  {"encoder_noise_m", d.encoder_noise_m},
-                 {"parameters", ParametersReportJson(gt, cal.initial, cal.identified)},
-                 {"accuracy", AccuracyJson(before, after)},
-                 {"detection", {{"frames", detected.frames}, {"legs", detected.legs}, {"legs_ok", detected.legs_ok}}},
-                 {"calibration", json::parse(CalibrationResultJson(cal))}};
+                 {"detection", {{"frames", detected.frames}, {"legs", detected.legs}, {"legs_ok", detected.legs_ok}}}};
+  json per_method = json::object();
+  std::string lines;
+  double calibrate_s = 0.0;
+  for (size_t mi = 0; mi < methods.size(); ++mi) {
+    CalibrationOptions co;
+    co.method = methods[mi];
+    co.axis_point = ParseAxisPoint(a.axis_point);
+    t0 = std::chrono::steady_clock::now();
+    const CalibrationSummary cal = CalibrateObservationsFile(out.file("observations.json"), a_priori, co);
+    calibrate_s += Seconds(t0);
+    LogDebug("{}", cal.FullReport());
+    const AccuracySummary before = EvaluateAccuracy(gt, cal.initial, scene.platform, readings);
+    const AccuracySummary after = EvaluateAccuracy(gt, cal.identified, scene.platform, readings);
+    if (after.poses == 0)
+      LogInfo("run: method {}: forward kinematics of the identified model failed on every accuracy pose", co.method);
+    json m = {{"method", cal.method},
+              {"parameters", ParametersReportJson(gt, cal.initial, cal.identified)},
+              {"accuracy", AccuracyJson(before, after)},
+              {"calibration", json::parse(CalibrationResultJson(cal))}};
+    if (after.poses == 0) m["accuracy"]["position_error_after_m"] = m["accuracy"]["orientation_error_after_rad"] = nullptr;
+    if (mi == 0) {
+      WriteTextFileAtomic(out.file("calibration.json"), CalibrationResultJson(cal));
+      for (auto it = m.begin(); it != m.end(); ++it) report[it.key()] = it.value();
+      std::printf("method %s:\n%s", cal.method.c_str(), Table2Text(gt, cal.initial, cal.identified).c_str());
+    } else {
+      WriteTextFileAtomic(out.file("calibration_" + cal.method + ".json"), CalibrationResultJson(cal));
+    }
+    lines += fmt::format("{:<6} dX (eq. 13, mean over {} random poses) {:.4f} -> {} mm, dE (eq. 14) {:.5f} -> {} rad\n",
+                         cal.method, after.poses, before.mean_position_error_m * 1e3,
+                         after.poses ? fmt::format("{:.4f}", after.mean_position_error_m * 1e3) : "(FK failed)",
+                         before.mean_orientation_error_rad,
+                         after.poses ? fmt::format("{:.5f}", after.mean_orientation_error_rad) : "(FK failed)");
+    per_method[cal.method] = m;
+  }
+  report["methods"] = per_method;
+  const double total_s = Seconds(t_start);
   // No timings in the file: the same scene and seed give the same bytes (they go to stdout).
   WriteTextFileAtomic(out.file("report.json"), report.dump(2) + "\n");
   RunPlotScript("plot_figure5.py", {out.file("report.json"), out.file("figure5.png")});
-
-  std::printf("%s", Table2Text(gt, cal.initial, cal.identified).c_str());
-  std::printf("dX (eq. 13, mean over %d random poses): %.4f mm before -> %.4f mm after (paper: 1 -> 0.08 mm)\n",
-              after.poses, before.mean_position_error_m * 1e3, after.mean_position_error_m * 1e3);
-  std::printf("dE (eq. 14): %.5f rad before -> %.5f rad after (paper: 0.12 -> 0.018 rad)\n",
-              before.mean_orientation_error_rad, after.mean_orientation_error_rad);
+  std::printf("%s(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n", lines.c_str());
   std::printf("legs measured %d/%d; render %.1f s, detect %.1f s, calibrate %.2f s, total %.1f s\n", detected.legs_ok,
               detected.legs, render_s, detect_s, calibrate_s, total_s);
   std::vector<std::string> worse;
@@ -164,7 +187,7 @@ json LoadBaseline(const std::string& path) {
   json j;
   try {
     j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
   if (!j.is_object() || j.value("format", "") != "sgcal-report")
@@ -222,6 +245,17 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--expect-tolerance", a->expect_tolerance,
                   "Relative tolerance for --expect (default 0.10, plus 1 um / 1 urad)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--methods", a->methods,
+                  "Calibration methods, comma-separated; the first is the report's (default ml,paper)")
+      ->check([](const std::string& v) {
+        std::stringstream ss(v);
+        int n = 0;
+        for (std::string m; std::getline(ss, m, ',');) {
+          if (m != "paper" && m != "ml") return "expected paper and/or ml, got '" + m + "'";
+          ++n;
+        }
+        return n ? std::string() : std::string("expected at least one method");
+      });
   cmd->add_option("--detector", a->detector, "baseline, devernay (default) or model")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));

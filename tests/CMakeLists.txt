@@ -58,3 +58,43 @@ foreach(bad ${BAD_SCENES})
   string(REGEX REPLACE "^# expect: " "" expect "${first}")
   add_test(NAME cli.bad_scene.${name} COMMAND ${CLI_TEST} 2 "${expect}" -- ${SGCAL_BIN} scene validate ${bad})
 endforeach()
+
+# Calibration: bad observation files give exit 2 and name the file and field.
+foreach(case
+    "empty_frames|field 'frames': expected at least one frame"
+    "truncated|not valid JSON"
+    "wrong_format|field 'format': expected \"sgcal-observations\""
+    "unknown_leg|field 'frames[0].legs[0].index': expected a leg 1..6, got 7"
+    "wrong_camera|field 'frames[0].camera': expected 'cam1'"
+    "infinite_value|not valid JSON"
+    "not_unit|expected a unit vector"
+    "missing_encoders|field 'frames[0].encoder_readings'"
+    "too_few|expected at least 12 distance equations")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 expect)
+  add_test(NAME cli.bad_observations.${name} COMMAND ${CLI_TEST} 2 "${expect}" --
+           ${SGCAL_BIN} calibrate --observations ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/${name}.json
+           --out ${CMAKE_CURRENT_BINARY_DIR}/bad_calibration.json)
+endforeach()
+add_test(NAME cli.bad_observations.ml_too_few COMMAND ${CLI_TEST} 2 "at least 3 are needed" --
+         ${SGCAL_BIN} calibrate --method ml --observations ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/too_few.json
+         --out ${CMAKE_CURRENT_BINARY_DIR}/bad_calibration.json)
+add_test(NAME cli.calibrate_missing_file COMMAND ${CLI_TEST} 2 "no-such.json: cannot open" --
+         ${SGCAL_BIN} calibrate --observations no-such.json --out ${CMAKE_CURRENT_BINARY_DIR}/bad_calibration.json)
+add_test(NAME cli.simulate_bad_readings COMMAND ${CLI_TEST} 2 "--readings: expected deg or rad, got 'grad'" --
+         ${SGCAL_BIN} simulate --readings grad --out ${CMAKE_CURRENT_BINARY_DIR}/sim_bad)
+add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
+         ${SGCAL_BIN} run --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
+         --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+add_test(NAME cli.run_bad_methods COMMAND ${CLI_TEST} 2 "expected paper and/or ml" --
+         ${SGCAL_BIN} run --methods paper,best --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+
+# The paper's simulation, saved observations re-identified by `sgcal calibrate` (tests/simulate_roundtrip.sh).
+add_test(NAME cli.simulate_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simulate_roundtrip.sh ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sim_roundtrip)
+
+# The whole pipeline on a small scene against its committed baseline (sgcal run --expect).
+add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within tolerance of the baseline" --
+         ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8
+         --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json --expect-tolerance 0.5
+         --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)

@@ -1,0 +1,306 @@
+#include "calib/bundle_adjustment.h"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <Eigen/SVD>
+#include <ceres/rotation.h>
+#include <fmt/format.h>
+
+#include "scenes/errors.h"
+#include "scenes/kinematics.h"
+
+namespace sgcal {
+
+template <typename T>
+bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, T* r) const {
+  T a[3], ac[3];
+  PairDistanceResidual::Joint(plate, joint_, a);
+  ceres::AngleAxisRotatePoint(camera, a, ac);
+  T dot = T(0.0);
+  for (int i = 0; i < 3; ++i) dot += h_[i] * (ac[i] + camera[3 + i]);
+  r[0] = (dot - eps_R_) * w_;
+  return true;
+}
+
+template <typename T>
+bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, const T* effector, T* r) const {
+  T b[3], bb[3], bc[3];
+  PairDistanceResidual::Joint(plate, joint_, b);
+  ceres::AngleAxisRotatePoint(effector, b, bb);
+  for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
+  ceres::AngleAxisRotatePoint(camera, bb, bc);
+  T dot = T(0.0);
+  for (int i = 0; i < 3; ++i) dot += h_[i] * (bc[i] + camera[3 + i]);
+  r[0] = (dot - eps_R_) * w_;
+  return true;
+}
+
+template <typename T>
+bool LegLengthResidual::operator()(const T* base_plate, const T* effector_plate, const T* q0, const T* effector,
+                                   T* r) const {
+  T a[3], b[3], bb[3];
+  PairDistanceResidual::Joint(base_plate, joint_, a);
+  PairDistanceResidual::Joint(effector_plate, joint_, b);
+  ceres::AngleAxisRotatePoint(effector, b, bb);
+  T d2 = T(0.0);
+  for (int i = 0; i < 3; ++i) {
+    const T d = bb[i] + effector[3 + i] - a[i];
+    d2 += d * d;
+  }
+  r[0] = (sqrt(d2) - (T(q_) + q0[joint_ - 1])) * w_;
+  return true;
+}
+
+ceres::CostFunction* PlaneOnBaseJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
+  return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6>(
+      new PlaneOnBaseJointResidual(joint, h, eps_R, inv_sigma));
+}
+ceres::CostFunction* PlaneOnEffectorJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
+  return new ceres::AutoDiffCostFunction<PlaneOnEffectorJointResidual, 1, 12, 6, 6>(
+      new PlaneOnEffectorJointResidual(joint, h, eps_R, inv_sigma));
+}
+ceres::CostFunction* LegLengthResidual::Create(int joint, double q, double inv_sigma) {
+  return new ceres::AutoDiffCostFunction<LegLengthResidual, 1, 12, 12, 6, 6>(new LegLengthResidual(joint, q, inv_sigma));
+}
+
+std::string BundleAdjustmentOptions::Validate() const {
+  if (!(encoder_sigma_m > 0.0)) return fmt::format("encoder sigma: expected > 0 m, got {}", encoder_sigma_m);
+  if (max_iterations < 1) return fmt::format("max iterations: expected >= 1, got {}", max_iterations);
+  if (loss != "none" && loss != "huber" && loss != "cauchy")
+    return fmt::format("loss: expected none, huber or cauchy, got '{}'", loss);
+  if (!(loss_scale > 0.0)) return fmt::format("loss scale: expected > 0, got {}", loss_scale);
+  return "";
+}
+
+std::string BundleAdjustmentSummary::BriefReport() const {
+  return fmt::format("method ml: {} placements, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
+                     "RMS {:.2f} um; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
+                     placements, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6,
+                     solve.initial_cost, solve.final_cost, solve.iterations, solve.termination, solve.rank, solve.parameters);
+}
+
+namespace {
+
+using Pose6 = std::array<double, 6>;  // angle-axis, translation
+
+Pose6 ToPose6(const Iso3& T) {
+  Pose6 p{};
+  const Eigen::Matrix3d R = T.linear();
+  ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(R.data()), p.data());
+  for (int i = 0; i < 3; ++i) p[static_cast<size_t>(3 + i)] = T.translation()[i];
+  return p;
+}
+
+// Best proper rigid motion with dst ~ R src + t.
+Iso3 Kabsch(const std::vector<Vec3>& src, const std::vector<Vec3>& dst) {
+  Vec3 cs = Vec3::Zero(), cd = Vec3::Zero();
+  for (size_t i = 0; i < src.size(); ++i) cs += src[i], cd += dst[i];
+  cs /= static_cast<double>(src.size());
+  cd /= static_cast<double>(src.size());
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+  for (size_t i = 0; i < src.size(); ++i) H += (src[i] - cs) * (dst[i] - cd).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
+  Iso3 T = Iso3::Identity();
+  T.linear() = svd.matrixV() * D * svd.matrixU().transpose();
+  T.translation() = cd - T.linear() * cs;
+  return T;
+}
+
+ceres::LossFunction* MakeLoss(const BundleAdjustmentOptions& o) {
+  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale);
+  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale);
+  return nullptr;
+}
+
+}  // namespace
+
+BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
+                                                  const Platform& a_priori, const BundleAdjustmentOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("ml options: " + e);
+  const double R = a_priori.leg().radius_m;
+  const IdentificationParameters initial = ParametersFromPlatform(a_priori);
+  PlateParameters base = PlateParametersFromJoints(initial.A_in_base_id());
+  PlateParameters eff = PlateParametersFromJoints(initial.B_in_effector_id());
+  std::array<double, 6> q0{};
+  for (size_t j = 0; j < 6; ++j) q0[j] = initial.q0_m()[j];
+  const PerLeg<Vec3> A_id = initial.A_in_base_id();
+
+  // Camera poses from plane-based joint centres registered onto the a priori base.
+  std::vector<Pose6> cameras(measurements.size());
+  for (size_t c = 0; c < measurements.size(); ++c) {
+    const PlacementMeasurements& pm = measurements[c];
+    std::vector<Vec3> src, dst;
+    for (int j = 1; j <= 6; ++j) {
+      std::vector<Eigen::RowVector3d> rows;
+      std::vector<double> rhs;
+      for (const PoseMeasurement& p : pm.poses)
+        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+          if (!m->has_h)
+            throw InputError(fmt::format("method ml: placement {} pose {} leg {}: the observations carry no outline "
+                                         "normals h_camera (needed on the outlines themselves)",
+                                         pm.placement, p.pose_index, j));
+          rows.push_back(m->h[0].transpose());
+          rhs.push_back(R);
+          rows.push_back(m->h[1].transpose());
+          rhs.push_back(-R);
+        }
+      if (rows.size() < 4) continue;
+      Eigen::MatrixXd H(static_cast<long>(rows.size()), 3);
+      Eigen::VectorXd b(static_cast<long>(rows.size()));
+      for (size_t i = 0; i < rows.size(); ++i) H.row(static_cast<long>(i)) = rows[i], b(static_cast<long>(i)) = rhs[i];
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      if (!(svd.singularValues()(2) > 1e-9 * svd.singularValues()(0))) continue;
+      src.push_back(A_id[static_cast<size_t>(j - 1)]);
+      dst.push_back(svd.solve(b));
+    }
+    if (src.size() < 3)
+      throw InputError(fmt::format("method ml: placement {} ({}) sees {} legs over enough poses; at least 3 are needed "
+                                   "to place the camera",
+                                   pm.placement, pm.camera, src.size()));
+    cameras[c] = ToPose6(Kabsch(src, dst));
+  }
+
+  // Effector poses, one per platform pose, from the mean readings by FK of the a priori model.
+  std::map<int, std::pair<PerLeg<double>, int>> readings;
+  for (const PlacementMeasurements& pm : measurements)
+    for (const PoseMeasurement& p : pm.poses) {
+      auto& [q, n] = readings[p.pose_index];
+      for (size_t j = 0; j < 6; ++j) q[j] += p.encoder_m[j];
+      ++n;
+    }
+  const Platform model = PlatformFromParameters(initial, a_priori, IdentificationFrames{});
+  ForwardKinematicsOptions fk;
+  fk.check_stroke = false;
+  fk.check_joint_limits = false;
+  std::map<int, Pose6> effectors;
+  std::map<int, PerLeg<double>> mean_q;
+  for (auto& [k, qn] : readings) {
+    PerLeg<double> q = qn.first;
+    for (double& v : q) v /= qn.second;
+    mean_q[k] = q;
+    Iso3 T = model.T_base_effector_home();
+    ForwardKinematics(model, q, model.T_base_effector_home(), fk, &T);
+    effectors[k] = ToPose6(T);
+  }
+
+  BundleAdjustmentSummary s;
+  s.placements = static_cast<int>(measurements.size());
+  s.poses = static_cast<int>(effectors.size());
+  double sigma_plane = 20e-6;
+  ceres::Solver::Summary cs;
+  for (int pass = 0; pass < 3; ++pass) {
+    ceres::Problem problem;
+    s.plane_residuals = s.length_residuals = 0;
+    for (size_t c = 0; c < measurements.size(); ++c)
+      for (const PoseMeasurement& p : measurements[c].poses)
+        for (int j = 1; j <= 6; ++j)
+          if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+            for (int i = 0; i < 2; ++i) {
+              const double eps_R = i == 0 ? R : -R;
+              problem.AddResidualBlock(PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
+                                       MakeLoss(o), base.data(), cameras[c].data());
+              problem.AddResidualBlock(
+                  PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane), MakeLoss(o),
+                  eff.data(), cameras[c].data(), effectors[p.pose_index].data());
+              s.plane_residuals += 2;
+            }
+          }
+    for (auto& [k, q] : mean_q)
+      for (int j = 1; j <= 6; ++j) {
+        problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / o.encoder_sigma_m),
+                                 MakeLoss(o), base.data(), eff.data(), q0.data(), effectors[k].data());
+        ++s.length_residuals;
+      }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_SCHUR;
+    so.max_num_iterations = o.max_iterations;
+    so.function_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-12;
+    so.gradient_tolerance = 1e-14;
+    so.num_threads = 1;
+    so.logging_type = ceres::SILENT;
+    ceres::Solve(so, &problem, &cs);
+    // Unweighted residual RMS per kind, then the plane sigma for the second pass.
+    double ss_plane = 0.0, ss_len = 0.0;
+    std::vector<double> abs_plane;
+    for (size_t c = 0; c < measurements.size(); ++c)
+      for (const PoseMeasurement& p : measurements[c].poses)
+        for (int j = 1; j <= 6; ++j)
+          if (const auto& m = p.legs[static_cast<size_t>(j - 1)])
+            for (int i = 0; i < 2; ++i) {
+              const double eps_R = i == 0 ? R : -R;
+              double r1, r2;
+              PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(base.data(), cameras[c].data(), &r1);
+              PlaneOnEffectorJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(eff.data(), cameras[c].data(),
+                                                                                    effectors[p.pose_index].data(), &r2);
+              ss_plane += r1 * r1 + r2 * r2;
+              abs_plane.push_back(std::abs(r1));
+              abs_plane.push_back(std::abs(r2));
+            }
+    for (auto& [k, q] : mean_q)
+      for (int j = 1; j <= 6; ++j) {
+        double r;
+        LegLengthResidual(j, q[static_cast<size_t>(j - 1)], 1.0)(base.data(), eff.data(), q0.data(), effectors[k].data(), &r);
+        ss_len += r * r;
+      }
+    s.plane_rms_m = std::sqrt(ss_plane / std::max(1, s.plane_residuals));
+    s.length_rms_m = std::sqrt(ss_len / std::max(1, s.length_residuals));
+    s.sigma_plane_m = sigma_plane;
+    // Robust spread (MAD) for the weights, so that a few bad outlines do not set them.
+    std::nth_element(abs_plane.begin(), abs_plane.begin() + static_cast<long>(abs_plane.size() / 2), abs_plane.end());
+    const double mad_sigma = abs_plane.empty() ? s.plane_rms_m : 1.4826 * abs_plane[abs_plane.size() / 2];
+    s.plane_mad_sigma_m = mad_sigma;
+    if (pass == 0) sigma_plane = std::max(mad_sigma, 1e-9);
+    if (pass == 1) sigma_plane = std::max(mad_sigma, 1e-9);
+    if (pass == 2) {
+      StepSummary& st = s.solve;
+      st.name = "ml (outline planes + leg lengths)";
+      st.parameters = 30;
+      st.residuals = s.plane_residuals + s.length_residuals;
+      st.initial_cost = cs.initial_cost;
+      st.final_cost = cs.final_cost;
+      st.iterations = static_cast<int>(cs.iterations.size()) - 1;
+      st.converged = cs.termination_type == ceres::CONVERGENCE;
+      st.termination = ceres::TerminationTypeToString(cs.termination_type);
+      st.rms_m = s.plane_rms_m;
+      // Predicted standard deviations of the 30 parameters.
+      ceres::Covariance::Options co;
+      co.algorithm_type = ceres::DENSE_SVD;
+      co.null_space_rank = -1;
+      ceres::Covariance cov(co);
+      std::vector<std::pair<const double*, const double*>> blocks = {
+          {base.data(), base.data()}, {eff.data(), eff.data()}, {q0.data(), q0.data()}};
+      if (cov.Compute(blocks, &problem)) {
+        Eigen::Matrix<double, 12, 12, Eigen::RowMajor> cb, ce;
+        Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cq;
+        cov.GetCovarianceBlock(base.data(), base.data(), cb.data());
+        cov.GetCovarianceBlock(eff.data(), eff.data(), ce.data());
+        cov.GetCovarianceBlock(q0.data(), q0.data(), cq.data());
+        for (int i = 0; i < 12; ++i) {
+          s.std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, cb(i, i)));
+          s.std_m[static_cast<size_t>(12 + i)] = std::sqrt(std::max(0.0, ce(i, i)));
+        }
+        for (int i = 0; i < 6; ++i) s.std_m[static_cast<size_t>(24 + i)] = std::sqrt(std::max(0.0, cq(i, i)));
+        st.rank = 30;
+        for (double v : s.std_m) st.std_m.push_back(v);
+      }
+    }
+  }
+  if (cs.termination_type == ceres::FAILURE || !std::isfinite(cs.final_cost))
+    throw RunError(fmt::format("method ml: the solve failed: {}", cs.message));
+  for (int i = 0; i < 12; ++i) {
+    s.identified[i] = base[static_cast<size_t>(i)];
+    s.identified[12 + i] = eff[static_cast<size_t>(i)];
+  }
+  for (int j = 0; j < 6; ++j) s.identified[24 + j] = q0[static_cast<size_t>(j)];
+  s.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+}  // namespace sgcal

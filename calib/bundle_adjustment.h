@@ -1,0 +1,92 @@
+// Maximum-likelihood identification on the outlines themselves ("ml").
+//
+// The paper goes through the axis direction u = h1 x h2 (eq. 4), which for a
+// thin leg far from the camera is the worst-conditioned quantity of the chain:
+// the two interpretation planes are only 2R/D apart in angle, so line errors
+// are amplified by D/2R (~40 here), mostly in depth. The planes themselves are
+// precise. Every point X of leg j's axis satisfies eq. 5, h_i.X = eps_i R,
+// so in particular its two joint centres do:
+//   h_i,jk . (T_c_b A_j) - eps_i R = 0                                    (A on the axis)
+//   h_i,jk . (T_c_b T_b_e,k B_j) - eps_i R = 0                            (B on the axis)
+// and the encoders measure the distance between them:
+//   |T_b_e,k B_j - A_j| - (q_jk + q0_j) = 0                               (leg length)
+// Unknowns: the 12 + 12 plate parameters and q0 (Table 2), one pose
+// T_camera_base per placement and one effector pose T_base_effector per
+// platform pose (shared by the placements that saw it). Ceres minimises the
+// weighted squares (plane residuals in metres / sigma_plane, lengths /
+// sigma_q); sigma_plane is re-estimated twice from the robust spread (MAD) of the
+// plane residuals, so a Huber loss at 3 sigma discounts the few bad outlines. Start: the
+// a priori plates and offsets, camera poses from the plane-based joint centres
+// (the 2T-equation linear system h_i.A = eps_i R) registered onto the a
+// priori base, effector poses by forward kinematics of the a priori model.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/plate_from_distances.h"
+#include "scenes/identification.h"
+
+namespace sgcal {
+
+struct BundleAdjustmentOptions {
+  double encoder_sigma_m = 2e-6;   // leg-length residual weight (3 um uniform half-width / sqrt 3)
+  int max_iterations = 100;
+  std::string loss = "cauchy";     // none | huber | cauchy, on the normalised residuals
+  double loss_scale = 3.0;         // in sigmas
+  std::string Validate() const;
+};
+
+struct BundleAdjustmentSummary {
+  StepSummary solve;
+  double plane_rms_m = 0.0;        // RMS of the plane residuals at the solution
+  double length_rms_m = 0.0;       // RMS of the leg-length residuals
+  double sigma_plane_m = 0.0;      // the weight used (robust spread of the previous pass)
+  double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
+  int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
+  std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)
+  IdentificationParameters identified;
+  std::string BriefReport() const;
+};
+
+// `measurements` must carry the outline normals (AxisMeasurement::has_h).
+// InputError when they do not or when too little is seen; RunError when the
+// solve fails.
+BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
+                                                  const Platform& a_priori, const BundleAdjustmentOptions& options);
+
+// Residual functors (templated, for autodiff and the derivative tests).
+// Camera pose: angle-axis (3) + translation (3), p_c = R p_b + t.
+struct PlaneOnBaseJointResidual {
+  PlaneOnBaseJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
+      : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
+  template <typename T>
+  bool operator()(const T* plate, const T* camera, T* r) const;
+  static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
+  int joint_;
+  Vec3 h_;
+  double eps_R_, w_;
+};
+
+struct PlaneOnEffectorJointResidual {
+  PlaneOnEffectorJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
+      : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
+  template <typename T>
+  bool operator()(const T* plate, const T* camera, const T* effector, T* r) const;
+  static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
+  int joint_;
+  Vec3 h_;
+  double eps_R_, w_;
+};
+
+struct LegLengthResidual {
+  LegLengthResidual(int joint, double q, double inv_sigma) : joint_(joint), q_(q), w_(inv_sigma) {}
+  template <typename T>
+  bool operator()(const T* base_plate, const T* effector_plate, const T* q0, const T* effector, T* r) const;
+  static ceres::CostFunction* Create(int joint, double q, double inv_sigma);
+  int joint_;
+  double q_, w_;
+};
+
+}  // namespace sgcal
