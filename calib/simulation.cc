@@ -119,13 +119,12 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
       }
     }
     const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");
-    r.calibration = CalibratePaper(grouped, *r.a_priori, o.calibration);
+    r.calibration = Calibrate(grouped, *r.a_priori, o.calibration);
     r.identified = r.calibration.identified;
     const auto readings = RandomAccuracyReadings(truth, TrialSeed(seed, kAccuracyStream, trial), o.accuracy_poses);
     const AccuracySummary before = EvaluateAccuracy(r.ground_truth, r.initial, truth, readings);
     const AccuracySummary after = EvaluateAccuracy(r.ground_truth, r.identified, truth, readings);
-    if (after.poses == 0 || before.poses == 0)
-      throw RunError("forward kinematics failed on every accuracy pose (eq. 13-14)");
+    r.accuracy_ok = after.poses > 0 && before.poses > 0;
     r.position_error_before_m = before.mean_position_error_m;
     r.position_error_after_m = after.mean_position_error_m;
     r.orientation_error_before_rad = before.mean_orientation_error_rad;
@@ -184,10 +183,14 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
         gains[static_cast<size_t>(i)].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
         abs_err[static_cast<size_t>(i)] += std::abs(tr.identified[i] - tr.ground_truth[i]);
       }
-      s.position_error_before_m += tr.position_error_before_m;
-      s.position_error_after_m += tr.position_error_after_m;
-      s.orientation_error_before_rad += tr.orientation_error_before_rad;
-      s.orientation_error_after_rad += tr.orientation_error_after_rad;
+      if (tr.accuracy_ok) {
+        s.position_error_before_m += tr.position_error_before_m;
+        s.position_error_after_m += tr.position_error_after_m;
+        s.orientation_error_before_rad += tr.orientation_error_before_rad;
+        s.orientation_error_after_rad += tr.orientation_error_after_rad;
+      } else {
+        ++s.accuracy_failed;
+      }
     } else {
       ++s.trials_failed;
       if (s.failures.size() < 5) s.failures.push_back(fmt::format("trial {}: {}", tr.trial, tr.error));
@@ -208,10 +211,11 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
       s.parameters[i].median_gain = g.size() % 2 ? g[g.size() / 2] : 0.5 * (g[g.size() / 2 - 1] + g[g.size() / 2]);
       s.parameters[i].mean_abs_error_m = abs_err[i] / n;
     }
-    s.position_error_before_m /= n;
-    s.position_error_after_m /= n;
-    s.orientation_error_before_rad /= n;
-    s.orientation_error_after_rad /= n;
+    const double na = std::max(1, s.trials_ok - s.accuracy_failed);
+    s.position_error_before_m /= na;
+    s.position_error_after_m /= na;
+    s.orientation_error_before_rad /= na;
+    s.orientation_error_after_rad /= na;
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;

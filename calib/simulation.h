@@ -51,6 +51,7 @@ struct SimulationOptions {
 struct TrialResult {
   int trial = 0;
   bool ok = false;
+  bool accuracy_ok = false;                // FK converged for both models on some accuracy pose
   std::string error;                       // why it failed
   IdentificationParameters ground_truth, initial, identified;
   double position_error_before_m = 0.0, position_error_after_m = 0.0;
@@ -67,6 +68,7 @@ struct ParameterStats {
 struct ReadingSummary {
   std::string reading;
   int trials_ok = 0, trials_failed = 0;
+  int accuracy_failed = 0;                 // trials whose identified model FK could not solve (eq. 13-14 not counted)
   std::array<ParameterStats, kNumParameters> parameters{};
   double position_error_before_m = 0.0, position_error_after_m = 0.0;
   double orientation_error_before_rad = 0.0, orientation_error_after_rad = 0.0;

@@ -27,7 +27,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 struct SimulateArgs {
-  std::string scene_file, out, protocol = "paper", readings = "deg,rad", axis_point = "ls", save_observations;
+  std::string scene_file, out, protocol = "paper", readings = "deg,rad", axis_point = "ls", save_observations,
+      methods = "paper";
   std::optional<std::uint64_t> seed;
   int trials = 100, threads = 2;
 };
@@ -57,6 +58,7 @@ json ReadingJson(const ReadingSummary& r) {
             {"orientation_error_after_rad", r.orientation_error_after_rad}}},
           {"trials_ok", r.trials_ok},
           {"trials_failed", r.trials_failed},
+          {"accuracy_failed_trials", r.accuracy_failed},
           {"failures", r.failures},
           {"seconds", r.seconds}};
 }
@@ -110,23 +112,43 @@ void RunSimulate(const SimulateArgs& a) {
   std::optional<StagedOutputDir> obs_out;
   if (!a.save_observations.empty()) obs_out.emplace(a.save_observations, "--save-observations");
 
+  const std::vector<std::string> methods = SplitList(a.methods);
+  if (methods.empty()) throw InputError("--methods: expected paper, ml or paper,ml, got an empty list");
+  for (const std::string& m : methods)
+    if (m != "paper" && m != "ml") throw InputError(fmt::format("--methods: expected paper or ml, got '{}'", m));
   json readings_json = json::object();
-  std::vector<ReadingSummary> summaries;
+  std::vector<ReadingSummary> summaries;        // first method, per reading
+  std::vector<std::string> extra_lines;
   for (const std::string& reading : readings) {
     o.reading = reading;
-    if (std::string e = o.Validate(); !e.empty()) throw InputError("simulate: " + e);
-    LogInfo("simulate: {} trials of the paper protocol on scene '{}', Table 1 read in {}, seed {}, {} threads",
-            o.trials, scene.name, reading, seed, o.threads);
-    auto on_trial = [&](const TrialResult& tr) {
-      if (!tr.ok) LogInfo("simulate: trial {} failed: {}", tr.trial, tr.error);
-      if (obs_out) SaveTrial(obs_out->path() / reading / fmt::format("trial_{:03d}", tr.trial), scene, tr);
-    };
-    const ReadingSummary s = RunSimulation(scene, seed, o, on_trial, FrameProgress("simulated (" + reading + ")"));
-    if (s.trials_ok == 0)
-      throw RunError(fmt::format("simulate: every trial failed with Table 1 read in {}; first: {}", reading,
-                                 s.failures.empty() ? "?" : s.failures.front()));
-    readings_json[reading] = ReadingJson(s);
-    summaries.push_back(s);
+    json per_method = json::object();
+    for (size_t mi = 0; mi < methods.size(); ++mi) {
+      o.calibration.method = methods[mi];
+      if (std::string e = o.Validate(); !e.empty()) throw InputError("simulate: " + e);
+      LogInfo("simulate: {} trials of the paper protocol on scene '{}', Table 1 read in {}, method {}, seed {}, {} threads",
+              o.trials, scene.name, reading, methods[mi], seed, o.threads);
+      auto on_trial = [&](const TrialResult& tr) {
+        if (!tr.ok) LogInfo("simulate: trial {} failed: {}", tr.trial, tr.error);
+        if (obs_out && mi == 0) SaveTrial(obs_out->path() / reading / fmt::format("trial_{:03d}", tr.trial), scene, tr);
+      };
+      const ReadingSummary s =
+          RunSimulation(scene, seed, o, on_trial, FrameProgress("simulated (" + reading + ", " + methods[mi] + ")"));
+      if (s.trials_ok == 0)
+        throw RunError(fmt::format("simulate: every trial failed with Table 1 read in {} (method {}); first: {}", reading,
+                                   methods[mi], s.failures.empty() ? "?" : s.failures.front()));
+      per_method[methods[mi]] = ReadingJson(s);
+      if (mi == 0) {
+        summaries.push_back(s);
+      } else {
+        extra_lines.push_back(fmt::format("{:<12} {:7.3f} -> {:7.3f} mm     {:6.4f} -> {:6.4f} rad   (method {})",
+                                          "ours, " + reading, s.position_error_before_m * 1e3,
+                                          s.position_error_after_m * 1e3, s.orientation_error_before_rad,
+                                          s.orientation_error_after_rad, methods[mi]));
+      }
+    }
+    json R = per_method[methods[0]];
+    if (methods.size() > 1) R["methods"] = per_method;
+    readings_json[reading] = R;
   }
   // Which reading reproduces the paper: gains of x, y closest to Table 2 and dX after near 0.08 mm.
   std::string best;
@@ -143,6 +165,7 @@ void RunSimulate(const SimulateArgs& a) {
                      {"seed", seed},
                      {"scene", scene.name},
                      {"axis_point", a.axis_point},
+                     {"methods", methods},
                      {"ground_truth", ParametersJson(gt)},
                      {"paper", {{"position_error_before_m", 1e-3}, {"position_error_after_m", 0.08e-3},
                                 {"orientation_error_before_rad", 0.12}, {"orientation_error_after_rad", 0.018}}},
@@ -166,9 +189,12 @@ void RunSimulate(const SimulateArgs& a) {
   std::printf("%-12s %-22s %-22s\n", "", "dX before -> after", "dE before -> after");
   std::printf("%-12s %7.3f -> %7.3f mm     %6.4f -> %6.4f rad\n", "paper", 1.0, 0.08, 0.12, 0.018);
   for (const ReadingSummary& s : summaries)
-    std::printf("%-12s %7.3f -> %7.3f mm     %6.4f -> %6.4f rad   (%d trials ok, %d failed, %.1f s)\n",
+    std::printf("%-12s %7.3f -> %7.3f mm     %6.4f -> %6.4f rad   (%d trials ok, %d failed, %d with FK failing on "
+                "the identified model, %.1f s)\n",
                 ("ours, " + s.reading).c_str(), s.position_error_before_m * 1e3, s.position_error_after_m * 1e3,
-                s.orientation_error_before_rad, s.orientation_error_after_rad, s.trials_ok, s.trials_failed, s.seconds);
+                s.orientation_error_before_rad, s.orientation_error_after_rad, s.trials_ok, s.trials_failed,
+                s.accuracy_failed, s.seconds);
+  for (const std::string& l : extra_lines) std::printf("%s\n", l.c_str());
   if (summaries.size() > 1)
     std::printf("Table 1 read in %s reproduces the paper (mean |gain - Table 2| over x, y: %s)\n", best.c_str(),
                 [&] {
@@ -198,6 +224,9 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("--trials", a->trials, "Number of simulated calibrations (default 100)")->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->seed, "Seed (default: the scene's); trial t uses streams keyed on (seed, t)");
   cmd->add_option("--readings", a->readings, "Units to read Table 1's angles in: deg, rad or deg,rad (default)");
+  cmd->add_option("--methods", a->methods,
+                  "Calibration methods, comma-separated (paper, ml); the first fills each reading's fields, all are "
+                  "under \"methods\" (default paper)");
   cmd->add_option("--axis-point", a->axis_point, "Axis point fed to eq. 6: ls (default, M_LS) or svd (M_SVD)")
       ->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--threads", a->threads, "Trials run in parallel (default 2); results do not depend on it")

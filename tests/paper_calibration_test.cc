@@ -235,3 +235,57 @@ TEST(PaperCalibrationTest, PaperProtocolReproducesTable2WithTheDegreeReading) {
 
 }  // namespace
 }  // namespace sgcal
+
+#include "pipeline/run_command.h"
+
+namespace sgcal {
+namespace {
+
+TEST(RunExpectTest, FlagsOnlyFiguresWorseThanTheBaselineBeyondTolerance) {
+  nlohmann::json base = {{"format", "sgcal-report"},
+                         {"accuracy", {{"position_error_after_m", 1e-4}, {"orientation_error_after_rad", 1e-3}}},
+                         {"detection", {{"legs_ok", 100}}},
+                         {"parameters", {{"x_A2", {{"abs_error_m", 5e-5}}}}}};
+  nlohmann::json same = base;
+  EXPECT_TRUE(CompareWithBaseline(same, base, "b.json", ExpectOptions{}).empty());
+  nlohmann::json slightly = base;
+  slightly["accuracy"]["position_error_after_m"] = 1.05e-4;  // within 10 %
+  EXPECT_TRUE(CompareWithBaseline(slightly, base, "b.json", ExpectOptions{}).empty());
+  nlohmann::json worse = base;
+  worse["accuracy"]["position_error_after_m"] = 1.5e-4;
+  worse["parameters"]["x_A2"]["abs_error_m"] = 1e-4;
+  worse["detection"]["legs_ok"] = 99;
+  const auto w = CompareWithBaseline(worse, base, "b.json", ExpectOptions{});
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NE(w[0].find("accuracy.position_error_after_m"), std::string::npos);
+  nlohmann::json bad = base;
+  bad["accuracy"]["position_error_after_m"] = "small";
+  EXPECT_THROW(CompareWithBaseline(base, bad, "b.json", ExpectOptions{}), InputError);
+}
+
+TEST(ObservationsTest, SaveThenLoadKeepsEveryValue) {
+  SimulationOptions o;
+  o.trials = 1;
+  const TrialResult r = RunTrial(DefaultScene(), 5, 0, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string path = ::testing::TempDir() + "/sgcal_obs_roundtrip.json";
+  SaveObservations(r.observations, path);
+  const ObservationSet back = LoadObservations(path);
+  ASSERT_EQ(back.frames.size(), r.observations.frames.size());
+  for (size_t f = 0; f < back.frames.size(); ++f) {
+    const FrameObservation &a = r.observations.frames[f], &b = back.frames[f];
+    EXPECT_EQ(a.camera, b.camera);
+    EXPECT_EQ(a.pose_index, b.pose_index);
+    for (size_t j = 0; j < 6; ++j) EXPECT_EQ(a.encoder_readings_m[j], b.encoder_readings_m[j]);
+    ASSERT_EQ(a.legs.size(), b.legs.size());
+    for (size_t l = 0; l < a.legs.size(); ++l) {
+      EXPECT_EQ(a.legs[l].u_camera, b.legs[l].u_camera);
+      EXPECT_EQ(a.legs[l].M_svd, b.legs[l].M_svd);
+      EXPECT_EQ(a.legs[l].M_ls.has_value(), b.legs[l].M_ls.has_value());
+      EXPECT_EQ(a.legs[l].h_camera.size(), b.legs[l].h_camera.size());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sgcal
