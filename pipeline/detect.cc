@@ -12,6 +12,7 @@
 #include "render/image_io.h"
 #include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
+#include "vision/model_free.h"
 #include "vision/prediction.h"
 
 namespace sgcal {
@@ -166,7 +167,11 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
     for (int v = 0; v < image.height; ++v)
       for (int u = 0; u < image.width; ++u)
         grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
-    const Prediction prediction = PredictLegs(scene.platform, cam, q);
+    Prediction prediction;
+    if (options.model_free)
+      prediction.legs = FindParallelLinePairs(grey, cam.intrinsics);
+    else
+      prediction = PredictLegs(scene.platform, cam, q);
     const std::vector<LegObservation> legs = DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, options);
     json legs_json = json::array();
     for (const LegObservation& obs : legs) {
@@ -214,7 +219,8 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
                           {"shot_index", frame.value("shot_index", 0)},
                           {"encoder_readings", q_json},
                           {"image", entry["image"]},
-                          {"legs", legs_json}});
+                          {"legs", options.model_free ? json::array() : legs_json}});
+    if (options.model_free) out_frames.back()["cylinders"] = legs_json;  // not numbered legs: no model
     if (!overlay_dir.empty()) {
       cv::Mat grey8;
       grey.convertTo(grey8, CV_8U);

@@ -12,11 +12,13 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "devernay", overlay;
+  bool model_free = false;
 };
 
 void RunDetect(const DetectArgs& a) {
   DetectorOptions o;
   o.kind = ParseDetectorKind(a.detector);
+  o.model_free = a.model_free;
   LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
   const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, FrameProgress("detected"));
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
@@ -35,6 +37,9 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_option("--scene", a->scene, "Scene with the a priori model and nominal camera placements");
   cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares), devernay (default: sub-pixel edges + robust TLS) or model (devernay refined by a blurred-step fit)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
+  cmd->add_flag("--model-free", a->model_free,
+                "No a priori model: find pairs of long nearly parallel lines and write them per frame as numbered "
+                "\"cylinders\" (u pointing up the image) instead of legs");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red)");
   cmd->callback([a] { RunDetect(*a); });
 }

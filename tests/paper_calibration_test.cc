@@ -134,7 +134,7 @@ TEST(PaperCalibrationTest, MaximumLikelihoodIsExactOnNoiseFreeObservations) {
 TEST(PaperCalibrationTest, JointCentreAndClearanceCheck) {
   const Vec3 A(0.05, 0.1, 0.8);
   Rng rng(3, 3);
-  const double sigma_m = 10e-6, sigma_u = 1e-4;
+  const double sigma_m = 10e-6;
   for (double clearance_m : {0.0, 0.5e-3}) {
     std::vector<AxisMeasurement> axes;
     std::vector<int> idx;

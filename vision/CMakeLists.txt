@@ -1,4 +1,4 @@
-add_library(sgcal_vision cylinder_axis.cc leg_detector.cc line_fit.cc prediction.cc step_fit.cc subpixel_edges.cc)
+add_library(sgcal_vision cylinder_axis.cc leg_detector.cc line_fit.cc model_free.cc prediction.cc step_fit.cc subpixel_edges.cc)
 sgcal_target_defaults(sgcal_vision)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 find_package(Ceres REQUIRED)

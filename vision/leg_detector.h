@@ -40,6 +40,9 @@ struct DetectorOptions {
   double max_angle_deg = 20.0;
   int min_points = 30;
   StepFitOptions step;  // kModelStep
+  // No a priori model: legs are pairs of long parallel lines (vision/model_free.h), written as
+  // numbered "cylinders" instead of legs (sgcal detect --model-free).
+  bool model_free = false;
   std::string Validate() const;
 };
 
