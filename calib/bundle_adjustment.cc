@@ -15,26 +15,37 @@
 namespace sgcal {
 
 template <typename T>
-bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, T* r) const {
+bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, const T* bias, T* r) const {
   T a[3], ac[3];
   PairDistanceResidual::Joint(plate, joint_, a);
   ceres::AngleAxisRotatePoint(camera, a, ac);
-  T dot = T(0.0);
-  for (int i = 0; i < 3; ++i) dot += h_[i] * (ac[i] + camera[3 + i]);
-  r[0] = (dot - eps_R_) * w_;
+  T dot = T(0.0), d2 = T(0.0);
+  for (int i = 0; i < 3; ++i) {
+    const T x = ac[i] + camera[3 + i];
+    dot += h_[i] * x;
+    d2 += x * x;
+  }
+  const T eps = T(eps_R_ > 0 ? 1.0 : -1.0);
+  r[0] = (dot - eps_R_ + eps * bias[0] * sqrt(d2)) * w_;
   return true;
 }
 
 template <typename T>
-bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, const T* effector, T* r) const {
+bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, const T* effector, const T* bias,
+                                              T* r) const {
   T b[3], bb[3], bc[3];
   PairDistanceResidual::Joint(plate, joint_, b);
   ceres::AngleAxisRotatePoint(effector, b, bb);
   for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
   ceres::AngleAxisRotatePoint(camera, bb, bc);
-  T dot = T(0.0);
-  for (int i = 0; i < 3; ++i) dot += h_[i] * (bc[i] + camera[3 + i]);
-  r[0] = (dot - eps_R_) * w_;
+  T dot = T(0.0), d2 = T(0.0);
+  for (int i = 0; i < 3; ++i) {
+    const T x = bc[i] + camera[3 + i];
+    dot += h_[i] * x;
+    d2 += x * x;
+  }
+  const T eps = T(eps_R_ > 0 ? 1.0 : -1.0);
+  r[0] = (dot - eps_R_ + eps * bias[0] * sqrt(d2)) * w_;
   return true;
 }
 
@@ -55,11 +66,11 @@ bool LegLengthResidual::operator()(const T* base_plate, const T* effector_plate,
 }
 
 ceres::CostFunction* PlaneOnBaseJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
-  return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6>(
+  return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6, 1>(
       new PlaneOnBaseJointResidual(joint, h, eps_R, inv_sigma));
 }
 ceres::CostFunction* PlaneOnEffectorJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
-  return new ceres::AutoDiffCostFunction<PlaneOnEffectorJointResidual, 1, 12, 6, 6>(
+  return new ceres::AutoDiffCostFunction<PlaneOnEffectorJointResidual, 1, 12, 6, 6, 1>(
       new PlaneOnEffectorJointResidual(joint, h, eps_R, inv_sigma));
 }
 ceres::CostFunction* LegLengthResidual::Create(int joint, double q, double inv_sigma) {
@@ -77,8 +88,8 @@ std::string BundleAdjustmentOptions::Validate() const {
 
 std::string BundleAdjustmentSummary::BriefReport() const {
   return fmt::format("method ml: {} placements, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
-                     "RMS {:.2f} um; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
-                     placements, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6,
+                     "RMS {:.2f} um; outline bias {:.3g} urad; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
+                     placements, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6, outline_bias_rad * 1e6,
                      solve.initial_cost, solve.final_cost, solve.iterations, solve.termination, solve.rank, solve.parameters);
 }
 
@@ -193,6 +204,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   s.placements = static_cast<int>(measurements.size());
   s.poses = static_cast<int>(effectors.size());
   double sigma_plane = 20e-6;
+  double bias = 0.0;
   ceres::Solver::Summary cs;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
@@ -204,10 +216,10 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
             for (int i = 0; i < 2; ++i) {
               const double eps_R = i == 0 ? R : -R;
               problem.AddResidualBlock(PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                                       MakeLoss(o), base.data(), cameras[c].data());
+                                       MakeLoss(o), base.data(), cameras[c].data(), &bias);
               problem.AddResidualBlock(
                   PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane), MakeLoss(o),
-                  eff.data(), cameras[c].data(), effectors[p.pose_index].data());
+                  eff.data(), cameras[c].data(), effectors[p.pose_index].data(), &bias);
               s.plane_residuals += 2;
             }
           }
@@ -217,6 +229,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
                                  MakeLoss(o), base.data(), eff.data(), q0.data(), effectors[k].data());
         ++s.length_residuals;
       }
+    if (!o.estimate_outline_bias && problem.HasParameterBlock(&bias)) problem.SetParameterBlockConstant(&bias);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.max_num_iterations = o.max_iterations;
@@ -236,9 +249,9 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
             for (int i = 0; i < 2; ++i) {
               const double eps_R = i == 0 ? R : -R;
               double r1, r2;
-              PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(base.data(), cameras[c].data(), &r1);
+              PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(base.data(), cameras[c].data(), &bias, &r1);
               PlaneOnEffectorJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(eff.data(), cameras[c].data(),
-                                                                                    effectors[p.pose_index].data(), &r2);
+                                                                                    effectors[p.pose_index].data(), &bias, &r2);
               ss_plane += r1 * r1 + r2 * r2;
               abs_plane.push_back(std::abs(r1));
               abs_plane.push_back(std::abs(r2));
@@ -299,6 +312,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     s.identified[12 + i] = eff[static_cast<size_t>(i)];
   }
   for (int j = 0; j < 6; ++j) s.identified[24 + j] = q0[static_cast<size_t>(j)];
+  s.outline_bias_rad = bias;
   s.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -14,7 +14,9 @@
 // T_camera_base per placement and one effector pose T_base_effector per
 // platform pose (shared by the placements that saw it). Ceres minimises the
 // weighted squares (plane residuals in metres / sigma_plane, lengths /
-// sigma_q); sigma_plane is re-estimated twice from the robust spread (MAD) of the
+// sigma_q), optionally with one more unknown, the detector's outline bias b
+// (rad: the outlines sit b |X| inside the silhouette at distance |X|; the
+// encoders fix the scale that b would otherwise trade against); sigma_plane is re-estimated twice from the robust spread (MAD) of the
 // plane residuals, so a Huber loss at 3 sigma discounts the few bad outlines. Start: the
 // a priori plates and offsets, camera poses from the plane-based joint centres
 // (the 2T-equation linear system h_i.A = eps_i R) registered onto the a
@@ -35,6 +37,12 @@ struct BundleAdjustmentOptions {
   int max_iterations = 100;
   std::string loss = "cauchy";     // none | huber | cauchy, on the normalised residuals
   double loss_scale = 3.0;         // in sigmas
+  // Estimate one outline bias b (rad): every detected outline sits b * |X|
+  // inside the true silhouette (a shading bias of the edge detector makes legs
+  // look thinner), so eps_i R becomes eps_i (R - b |X|) in the plane residuals.
+  // Off by default: on the default photoreal run the bias is not uniform
+  // enough for one b to help (measured: A errors 121 -> 151 um, q0 109 -> 101 um).
+  bool estimate_outline_bias = false;
   std::string Validate() const;
 };
 
@@ -44,6 +52,7 @@ struct BundleAdjustmentSummary {
   double length_rms_m = 0.0;       // RMS of the leg-length residuals
   double sigma_plane_m = 0.0;      // the weight used (robust spread of the previous pass)
   double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
+  double outline_bias_rad = 0.0;   // b, estimated (0 when not estimated); times f gives pixels
   int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
   std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)
   IdentificationParameters identified;
@@ -62,7 +71,7 @@ struct PlaneOnBaseJointResidual {
   PlaneOnBaseJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
       : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
   template <typename T>
-  bool operator()(const T* plate, const T* camera, T* r) const;
+  bool operator()(const T* plate, const T* camera, const T* bias, T* r) const;
   static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
   int joint_;
   Vec3 h_;
@@ -73,7 +82,7 @@ struct PlaneOnEffectorJointResidual {
   PlaneOnEffectorJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
       : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
   template <typename T>
-  bool operator()(const T* plate, const T* camera, const T* effector, T* r) const;
+  bool operator()(const T* plate, const T* camera, const T* effector, const T* bias, T* r) const;
   static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
   int joint_;
   Vec3 h_;

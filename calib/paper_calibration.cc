@@ -236,6 +236,7 @@ std::string CalibrationResultJson(const CalibrationSummary& s) {
     out["predicted_std_m"] = stds;
     out["plane_rms_m"] = s.ml->plane_rms_m;
     out["length_rms_m"] = s.ml->length_rms_m;
+    out["outline_bias_rad"] = s.ml->outline_bias_rad;
   }
   return out.dump(2) + "\n";
 }

@@ -14,6 +14,7 @@
 #include "pipeline/simulate_command.h"
 #include "pipeline/calibrate_command.h"
 #include "pipeline/run_command.h"
+#include "pipeline/compare_command.h"
 #include "scenes/errors.h"
 
 #ifndef SGCAL_VERSION
@@ -41,6 +42,7 @@ int RunCli(int argc, char** argv) {
   AddEvaluateDetectorCommand(app);
   AddCalibrateCommand(app);
   AddRunCommand(app);
+  AddCompareCommand(app);
   AddSimulateCommand(app);
 
   try {

@@ -100,3 +100,10 @@ add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within to
          --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)
 add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
 set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)
+# Model-free cylinders against the truth: >= 80 % of the legs in view (measured 88 %), all oriented, median < 0.05 px.
+add_test(NAME cli.detect_model_free_accuracy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_free_check.py
+         ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json 0.8)
+set_tests_properties(cli.detect_model_free_accuracy PROPERTIES DEPENDS cli.detect_model_free)
+add_test(NAME cli.compare_bad_result COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-calibration\"" --
+         ${SGCAL_BIN} compare --result ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
+         --truth ${PROJECT_SOURCE_DIR}/examples/deltalab.yaml)

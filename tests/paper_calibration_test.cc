@@ -106,9 +106,9 @@ TEST(PaperCalibrationTest, CostFunctionsMatchNumericDerivatives) {
     const Vec3 h = Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)).normalized();
     std::vector<double> camera = {0.1, -0.2, 0.3, 0.05, -0.1, 0.7}, effector = {0.02, 0.01, -0.03, 0.0, 0.01, 0.3};
     ExpectDerivativesMatch<PlaneOnBaseJointResidual>(PlaneOnBaseJointResidual::Create(j, h, 0.01, 1e4),
-                                                     {Plate(seed, 0.2), camera});
+                                                     {Plate(seed, 0.2), camera, {1e-4}});
     ExpectDerivativesMatch<PlaneOnEffectorJointResidual>(PlaneOnEffectorJointResidual::Create(g, h, -0.01, 1e4),
-                                                         {Plate(seed + 10, 0.12), camera, effector});
+                                                         {Plate(seed + 10, 0.12), camera, effector, {-2e-4}});
     ExpectDerivativesMatch<LegLengthResidual>(LegLengthResidual::Create(g, 0.05, 1e5),
                                               {Plate(seed, 0.2), Plate(seed + 10, 0.12),
                                                {0.27, 0.271, 0.269, 0.272, 0.268, 0.27}, effector});
@@ -120,11 +120,14 @@ TEST(PaperCalibrationTest, MaximumLikelihoodIsExactOnNoiseFreeObservations) {
     const Scene scene = PerturbedTruthScene(seed);
     SimulationOptions o = NoiseFree();
     o.calibration.method = "ml";
+    o.calibration.ml.estimate_outline_bias = seed == 2;  // with the bias unknown too, it comes back as 0
     const TrialResult r = RunTrial(scene, 200 + seed, 0, o);
     ASSERT_TRUE(r.ok) << r.error;
     double worst = 0.0;
     for (int i = 0; i < kNumParameters; ++i) worst = std::max(worst, std::abs(r.identified[i] - r.ground_truth[i]));
     EXPECT_LT(worst, 1e-9) << r.calibration.FullReport();
+    ASSERT_TRUE(r.calibration.ml.has_value());
+    EXPECT_LT(std::abs(r.calibration.ml->outline_bias_rad), 1e-12);
   }
 }
 

@@ -14,6 +14,11 @@ for f in observations.json a_priori.yaml truth.yaml ground_truth.json calibratio
   [ -s "$t/$f" ] || { echo "missing $t/$f"; exit 1; }
 done
 "$sgcal" -q calibrate --observations "$t/observations.json" --scene "$t/a_priori.yaml" --out "$work/again.json" >/dev/null
+# sgcal compare: the same result against the trial's truth.
+"$sgcal" compare --result "$t/calibration.json" --truth "$t/truth.yaml" --a-priori "$t/a_priori.yaml" \
+  --out "$work/comparison.json" >"$work/compare.txt"
+grep -q "dX (eq. 13, 10 random poses)" "$work/compare.txt"
+grep -q '"format": "sgcal-comparison"' "$work/comparison.json"
 /usr/bin/python3 - "$t/calibration.json" "$work/again.json" "$work/sim/simulation.json" <<'PY'
 import json, sys
 a = json.load(open(sys.argv[1]))["parameters"]
