@@ -2,9 +2,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <ceres/rotation.h>
 #include <fmt/format.h>
@@ -282,26 +284,38 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
       st.converged = cs.termination_type == ceres::CONVERGENCE;
       st.termination = ceres::TerminationTypeToString(cs.termination_type);
       st.rms_m = s.plane_rms_m;
-      // Predicted standard deviations of the 30 parameters.
-      ceres::Covariance::Options co;
-      co.algorithm_type = ceres::DENSE_SVD;
-      co.null_space_rank = -1;
-      ceres::Covariance cov(co);
-      std::vector<std::pair<const double*, const double*>> blocks = {
-          {base.data(), base.data()}, {eff.data(), eff.data()}, {q0.data(), q0.data()}};
-      if (cov.Compute(blocks, &problem)) {
-        Eigen::Matrix<double, 12, 12, Eigen::RowMajor> cb, ce;
-        Eigen::Matrix<double, 6, 6, Eigen::RowMajor> cq;
-        cov.GetCovarianceBlock(base.data(), base.data(), cb.data());
-        cov.GetCovarianceBlock(eff.data(), eff.data(), ce.data());
-        cov.GetCovarianceBlock(q0.data(), q0.data(), cq.data());
-        for (int i = 0; i < 12; ++i) {
-          s.std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, cb(i, i)));
-          s.std_m[static_cast<size_t>(12 + i)] = std::sqrt(std::max(0.0, ce(i, i)));
+      // Predicted standard deviations of the 30 parameters: (J^T J)^-1 of the
+      // normalised residuals, computed here with Eigen (ceres::Covariance's
+      // dense SVD mixes Eigen builds with ours under AddressSanitizer).
+      std::vector<double*> blocks = {base.data(), eff.data(), q0.data()};
+      for (Pose6& c : cameras) blocks.push_back(c.data());
+      for (auto& [k, e] : effectors) blocks.push_back(e.data());
+      if (o.estimate_outline_bias) blocks.push_back(&bias);
+      ceres::Problem::EvaluateOptions eo;
+      eo.parameter_blocks = blocks;
+      eo.apply_loss_function = false;
+      ceres::CRSMatrix crs;
+      double cost = 0.0;
+      if (problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
+        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+        for (int row = 0; row < crs.num_rows; ++row)
+          for (int k = crs.rows[static_cast<size_t>(row)]; k < crs.rows[static_cast<size_t>(row) + 1]; ++k)
+            J(row, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
+        const Eigen::MatrixXd H = J.transpose() * J;
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+        const Eigen::VectorXd ev = eig.eigenvalues();
+        const double tol = ev.maxCoeff() * 1e-14;
+        int rank = 0;
+        for (int i = 0; i < ev.size(); ++i)
+          if (ev(i) > tol) ++rank;
+        st.rank = rank == ev.size() ? 30 : 30 - (static_cast<int>(ev.size()) - rank);
+        st.condition = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : std::numeric_limits<double>::infinity();
+        if (rank == ev.size()) {
+          const Eigen::MatrixXd V = eig.eigenvectors();
+          const Eigen::MatrixXd Hinv = V * ev.cwiseInverse().asDiagonal() * V.transpose();
+          for (int i = 0; i < 30; ++i) s.std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, Hinv(i, i)));
+          for (double v : s.std_m) st.std_m.push_back(v);
         }
-        for (int i = 0; i < 6; ++i) s.std_m[static_cast<size_t>(24 + i)] = std::sqrt(std::max(0.0, cq(i, i)));
-        st.rank = 30;
-        for (double v : s.std_m) st.std_m.push_back(v);
       }
     }
   }

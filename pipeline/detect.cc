@@ -1,6 +1,10 @@
 #include "pipeline/detect.h"
 
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -114,7 +118,7 @@ std::string DetectSummary::BriefReport() const {
 
 DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& scene_file, const DetectorOptions& options,
                             const std::string& out_json, const std::string& overlay_dir,
-                            const std::function<void(int, int)>& progress) {
+                            const std::function<void(int, int)>& progress, int threads) {
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("detector options: " + invalid);
   const auto t0 = std::chrono::steady_clock::now();
@@ -133,7 +137,14 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
   }
   DetectSummary summary;
   json out_frames = json::array();
-  for (size_t f = 0; f < frames.size(); ++f) {
+  struct FrameResult {
+    json frame;
+    int legs = 0, legs_ok = 0;
+  };
+  // One frame: read, detect, describe. Frames are independent, so they run on
+  // `threads` workers; the output is assembled in frame order (same bytes).
+  auto process = [&](size_t f) {
+    FrameResult r;
     const json& entry = frames[f];
     const std::string where = fmt::format("frames[{}]", f);
     const fs::path truth_path = dir / Field(entry, "truth", manifest_path, where + ".").get<std::string>();
@@ -203,32 +214,63 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
         l["u_camera_covariance"] = matrix(Eigen::Matrix3d(obs.u_m_svd_covariance.topLeftCorner<3, 3>()));
         l["M_svd_covariance"] = matrix(Eigen::Matrix3d(obs.u_m_svd_covariance.bottomRightCorner<3, 3>()));
         l["M_ls_covariance"] = matrix(obs.m_ls_covariance);
-        ++summary.legs_ok;
+        ++r.legs_ok;
       }
-      ++summary.legs;
+      ++r.legs;
       legs_json.push_back(l);
     }
     for (int leg : prediction.not_projected) {
       legs_json.push_back({{"index", leg}, {"status", "out_of_view"}});
-      ++summary.legs;
+      ++r.legs;
     }
-    out_frames.push_back({{"id", frame.value("id", entry.value("id", ""))},
+    r.frame = json{{"id", frame.value("id", entry.value("id", ""))},
                           {"camera", cam_name},
                           {"camera_placement", frame.value("camera_placement", 0)},
                           {"pose_index", frame.value("pose_index", 0)},
                           {"shot_index", frame.value("shot_index", 0)},
                           {"encoder_readings", q_json},
                           {"image", entry["image"]},
-                          {"legs", options.model_free ? json::array() : legs_json}});
-    if (options.model_free) out_frames.back()["cylinders"] = legs_json;  // not numbered legs: no model
+                          {"legs", options.model_free ? json::array() : legs_json}};
+    if (options.model_free) r.frame["cylinders"] = legs_json;  // not numbered legs: no model
     if (!overlay_dir.empty()) {
       cv::Mat grey8;
       grey.convertTo(grey8, CV_8U);
-      WriteOverlay(fs::path(overlay_dir) / (out_frames.back()["id"].get<std::string>() + ".png"), grey8, legs,
+      WriteOverlay(fs::path(overlay_dir) / (r.frame["id"].get<std::string>() + ".png"), grey8, legs,
                    prediction.legs);
     }
+      return r;
+  };
+  std::vector<FrameResult> results(frames.size());
+  std::vector<std::exception_ptr> errors(frames.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (size_t f = next++; f < frames.size(); f = next++) {
+      try {
+        results[f] = process(f);
+      } catch (...) {
+        errors[f] = std::current_exception();
+      }
+      const int n = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(n, static_cast<int>(frames.size()));
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+  }
+  for (size_t f = 0; f < frames.size(); ++f) {
+    if (errors[f]) std::rethrow_exception(errors[f]);  // the first failing frame, in order
+    out_frames.push_back(std::move(results[f].frame));
+    summary.legs += results[f].legs;
+    summary.legs_ok += results[f].legs_ok;
     ++summary.frames;
-    if (progress) progress(summary.frames, static_cast<int>(frames.size()));
   }
   const json out = {{"format", "sgcal-observations"}, {"version", 1}, {"detector", ToString(options.kind)},
                     {"dataset", dataset_dir},         {"frames", out_frames}};

@@ -25,6 +25,6 @@ struct DetectSummary {
 
 DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& scene_file, const DetectorOptions& options,
                             const std::string& out_json, const std::string& overlay_dir,
-                            const std::function<void(int, int)>& progress = {});
+                            const std::function<void(int, int)>& progress = {}, int threads = 2);
 
 }  // namespace sgcal

@@ -11,8 +11,9 @@ namespace sgcal {
 namespace {
 
 struct DetectArgs {
-  std::string dataset, out, scene, detector = "devernay", overlay;
+  std::string dataset, out, scene, detector = "model", overlay;
   bool model_free = false;
+  int threads = 2;
 };
 
 void RunDetect(const DetectArgs& a) {
@@ -20,7 +21,7 @@ void RunDetect(const DetectArgs& a) {
   o.kind = ParseDetectorKind(a.detector);
   o.model_free = a.model_free;
   LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
-  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, FrameProgress("detected"));
+  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, FrameProgress("detected"), a.threads);
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }
 
@@ -35,8 +36,10 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_option("--dataset", a->dataset, "Dataset folder (with manifest.json)")->required();
   cmd->add_option("--out", a->out, "Observations file to write (JSON)")->required();
   cmd->add_option("--scene", a->scene, "Scene with the a priori model and nominal camera placements");
-  cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares), devernay (default: sub-pixel edges + robust TLS) or model (devernay refined by a blurred-step fit)")
+  cmd->add_option("--detector", a->detector, "baseline (pixel Canny + least squares), devernay (sub-pixel edges + robust TLS) or model (default: devernay refined by a blurred-step fit with shading ramps)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
+  cmd->add_option("--threads", a->threads, "Frames detected in parallel (default 2); the output does not depend on it")
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--model-free", a->model_free,
                 "No a priori model: find pairs of long nearly parallel lines and write them per frame as numbered "
                 "\"cylinders\" (u pointing up the image) instead of legs");

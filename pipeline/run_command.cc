@@ -35,10 +35,10 @@ constexpr std::uint64_t kAprioriStream = 0x52554e01;
 constexpr std::uint64_t kAccuracyStream = 0x52554e02;
 
 struct RunArgs {
-  std::string scene_file, out = "sgcal-run", expect, detector = "devernay", axis_point = "ls", shading = "photoreal",
+  std::string scene_file, out = "sgcal-run", expect, detector = "model", axis_point = "ls", shading = "photoreal",
       methods = "ml,paper";
   std::optional<std::uint64_t> seed;
-  int shots = 3, samples = 16, threads = 2, accuracy_poses = 10;
+  int shots = 3, samples = 12, threads = 2, accuracy_poses = 10;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
   bool overlays = false;
 };
@@ -87,7 +87,7 @@ void RunRun(const RunArgs& a) {
   t0 = std::chrono::steady_clock::now();
   const DetectSummary detected = DetectDataset(out.file("dataset"), out.file("a_priori.yaml"), det,
                                                out.file("observations.json"), a.overlays ? out.file("overlays") : "",
-                                               FrameProgress("detected"));
+                                               FrameProgress("detected"), a.threads);
   const double detect_s = Seconds(t0);
   LogInfo("run: {}", detected.BriefReport());
   // 3. Calibrate, with each method asked for (the first one is the report's).
@@ -256,12 +256,12 @@ void AddRunCommand(CLI::App& app) {
         }
         return n ? std::string() : std::string("expected at least one method");
       });
-  cmd->add_option("--detector", a->detector, "baseline, devernay (default) or model")
+  cmd->add_option("--detector", a->detector, "baseline, devernay or model (default: devernay refined by the blurred-step fit)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));
-  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 16)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 12: the run stays under 60 s on 2 cores; dX 0.042 mm, 0.031 mm at 16)")->check(CLI::Range(1, 4096));
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")

@@ -85,8 +85,9 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
   // Issue target: every fully visible outline within 0.01 px of the analytic line (the
   // renderer itself is exact to 0.002 px on a line's mean at 64 samples/px).
   EXPECT_LT(stats[1].worst_offset, 0.01);
-  // The blurred-step refinement does not reach that target yet (worst 0.0113 px measured: an
-  // erf profile is not the box-filtered ramp of a flat render); this guards what it does reach.
+  // The blurred-step refinement does not reach that target on flat renders (worst 0.0169 px
+  // measured with its two-sided shading ramps, which photoreal legs need: an erf profile is not
+  // the box-filtered ramp of a flat render); this guards what it does reach.
   EXPECT_LT(stats[2].worst_offset, 0.02);
   EXPECT_LT(std::sqrt(stats[1].angle2 / stats[1].lines), 2e-5);
   // Sub-pixel edges must beat pixel edges clearly on the same images.

@@ -150,6 +150,20 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       obs.edge_points[i] = std::move(points);
       obs.h_camera[i] = (Kt * f.line).normalized();
     }
+    if (ok && o.max_width_error_px > 0.0) {
+      // The leg's apparent width is well predicted (its radius is known, its depth roughly): an outline fitted to
+      // another edge in the band (a leg behind, a shadow) makes the pair too wide or too narrow.
+      auto width = [](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1, const Vec2& p) {
+        return std::abs(l0.x() * p.x() + l0.y() * p.y() + l0.z()) + std::abs(l1.x() * p.x() + l1.y() * p.y() + l1.z());
+      };
+      const Vec2 mid = 0.25 * (leg.segments_px[0][0] + leg.segments_px[0][1] + leg.segments_px[1][0] + leg.segments_px[1][1]);
+      const double predicted = width(leg.lines_px[0], leg.lines_px[1], mid);
+      const double measured = width(obs.lines[0].line, obs.lines[1].line, mid);
+      if (std::abs(measured - predicted) > o.max_width_error_px) {
+        obs.status = "inconsistent_width";
+        ok = false;
+      }
+    }
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);
       obs.status = obs.axis ? "ok" : "not_found";

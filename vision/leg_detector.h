@@ -39,6 +39,10 @@ struct DetectorOptions {
   double end_margin_px = 6.0;
   double max_angle_deg = 20.0;
   int min_points = 30;
+  // A leg whose two fitted outlines are farther apart or closer than the
+  // prediction by more than this (px, at the middle of the leg) gets status
+  // "inconsistent_width": one line was fitted to another edge. 0: off.
+  double max_width_error_px = 1.0;
   StepFitOptions step;  // kModelStep
   // No a priori model: legs are pairs of long parallel lines (vision/model_free.h), written as
   // numbered "cylinders" instead of legs (sgcal detect --model-free).

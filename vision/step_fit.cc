@@ -16,7 +16,7 @@ double Bilinear(const cv::Mat& img, double u, double v) {
   return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
 }
 
-// One profile: residuals of all its samples. Parameters: line (delta, phi), blur s, profile (m, a, c).
+// One profile: residuals of all its samples. Parameters: line (delta, phi), blur s, profile (m, a, c+, c-).
 struct ProfileCost {
   ProfileCost(std::vector<double> d, std::vector<double> I, double tau) : d_(std::move(d)), I_(std::move(I)), tau_(tau) {}
   template <typename T>
@@ -25,13 +25,20 @@ struct ProfileCost {
     const T s = ceres::abs(blur[0]) + T(1e-3);
     for (size_t j = 0; j < d_.size(); ++j) {
       const T x = T(d_[j]) - e;
-      residuals[j] = profile[0] + profile[1] * ceres::erf(x / (T(M_SQRT2) * s)) + profile[2] * x - T(I_[j]);
+      // Blurred one-sided ramps R(+-x) = +-x Phi(+-x/s) + s phi(x/s): the shading slope may differ on the
+      // two sides of the outline (R(x) - R(-x) = x is the plain linear slope).
+      const T z = x / s;
+      const T Phi = T(0.5) * (T(1.0) + ceres::erf(z / T(M_SQRT2)));
+      const T phi = T(0.3989422804014327) * ceres::exp(T(-0.5) * z * z);
+      const T ramp_pos = x * Phi + s * phi, ramp_neg = -x * (T(1.0) - Phi) + s * phi;
+      residuals[j] = profile[0] + profile[1] * ceres::erf(x / (T(M_SQRT2) * s)) + profile[2] * ramp_pos +
+                     profile[3] * ramp_neg - T(I_[j]);
     }
     return true;
   }
   static ceres::CostFunction* Create(std::vector<double> d, std::vector<double> I, double tau) {
     const int n = static_cast<int>(d.size());
-    return new ceres::AutoDiffCostFunction<ProfileCost, ceres::DYNAMIC, 2, 1, 3>(
+    return new ceres::AutoDiffCostFunction<ProfileCost, ceres::DYNAMIC, 2, 1, 4>(
         new ProfileCost(std::move(d), std::move(I), tau), n);
   }
   std::vector<double> d_, I_;
@@ -53,7 +60,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   for (double d = -o.half_width_px; d <= o.half_width_px + 1e-9; d += o.sample_step_px) offsets.push_back(d);
   double line[2] = {0.0, 0.0};
   double blur[1] = {o.initial_blur_px};
-  std::vector<std::array<double, 3>> profiles;
+  std::vector<std::array<double, 4>> profiles;
   std::vector<double> taus;
   std::vector<std::vector<double>> samples;
   for (double tau = -span; tau <= span; tau += o.profile_spacing_px) {
@@ -75,7 +82,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   for (size_t k = 0; k < samples.size(); ++k) {
     const auto& I = samples[k];
     const double lo = I.front(), hi = I.back();
-    profiles[k] = {0.5 * (lo + hi), 0.5 * (hi - lo), 0.0};
+    profiles[k] = {0.5 * (lo + hi), 0.5 * (hi - lo), 0.0, 0.0};
     problem.AddResidualBlock(ProfileCost::Create(offsets, I, taus[k]), new ceres::HuberLoss(o.huber_scale), line, blur,
                              profiles[k].data());
   }

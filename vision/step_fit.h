@@ -23,7 +23,7 @@ namespace sgcal {
 struct StepFitOptions {
   double half_width_px = 4.0;
   double sample_step_px = 0.5;
-  double profile_spacing_px = 1.0;
+  double profile_spacing_px = 2.0;  // 1 px: 3x slower, no more accurate on the default run
   double huber_scale = 4.0;   // grey levels
   double initial_blur_px = 0.8;
 };
