@@ -15,20 +15,30 @@
 #include "scenes/kinematics.h"
 
 namespace sgcal {
+namespace {
+
+// Eq. 5 for the camera-frame point x = rotated + t: h.x - eps R, with the
+// outline bias b moving the plane b|x| towards the axis.
+template <typename T>
+T PlaneResidual(const Vec3& h, const T* rotated, const T* t, double eps_R, const T& bias) {
+  T dot = T(0.0), d2 = T(0.0);
+  for (int i = 0; i < 3; ++i) {
+    const T x = rotated[i] + t[i];
+    dot += h[i] * x;
+    d2 += x * x;
+  }
+  const T eps = T(eps_R > 0 ? 1.0 : -1.0);
+  return dot - eps_R + eps * bias * sqrt(d2);
+}
+
+}  // namespace
 
 template <typename T>
 bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, const T* bias, T* r) const {
   T a[3], ac[3];
   PairDistanceResidual::Joint(plate, joint_, a);
   ceres::AngleAxisRotatePoint(camera, a, ac);
-  T dot = T(0.0), d2 = T(0.0);
-  for (int i = 0; i < 3; ++i) {
-    const T x = ac[i] + camera[3 + i];
-    dot += h_[i] * x;
-    d2 += x * x;
-  }
-  const T eps = T(eps_R_ > 0 ? 1.0 : -1.0);
-  r[0] = (dot - eps_R_ + eps * bias[0] * sqrt(d2)) * w_;
+  r[0] = PlaneResidual(h_, ac, camera + 3, eps_R_, bias[0]) * w_;
   return true;
 }
 
@@ -40,14 +50,7 @@ bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, c
   ceres::AngleAxisRotatePoint(effector, b, bb);
   for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
   ceres::AngleAxisRotatePoint(camera, bb, bc);
-  T dot = T(0.0), d2 = T(0.0);
-  for (int i = 0; i < 3; ++i) {
-    const T x = bc[i] + camera[3 + i];
-    dot += h_[i] * x;
-    d2 += x * x;
-  }
-  const T eps = T(eps_R_ > 0 ? 1.0 : -1.0);
-  r[0] = (dot - eps_R_ + eps * bias[0] * sqrt(d2)) * w_;
+  r[0] = PlaneResidual(h_, bc, camera + 3, eps_R_, bias[0]) * w_;
   return true;
 }
 

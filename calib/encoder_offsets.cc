@@ -66,14 +66,7 @@ OffsetsResult SolveEncoderOffsets(const std::vector<OffsetPlacementData>& placem
     throw InputError(fmt::format("encoder offsets (eq. 11): expected at least 6 distance-change equations for the 6 "
                                  "offsets, got {}",
                                  residuals));
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-10;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so = LeastSquaresSolverOptions(options.max_iterations);
   ceres::Solver::Summary cs;
   ceres::Solve(so, &problem, &cs);
   StepSummary& s = out.summary;

@@ -77,16 +77,7 @@ AxisPoint ParseAxisPoint(const std::string& s) {
 }
 
 ObservationSet LoadObservations(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open (expected an sgcal-observations JSON file)", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json root;
-  try {
-    root = json::parse(ss.str());
-  } catch (const json::exception& e) {  // syntax errors, and numbers out of range (1e999)
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
+  const json root = ReadJsonFile(path);
   const Reader r{path};
   if (!root.is_object()) throw InputError(path, "(top level)", "an object", Short(root));
   const std::string format = r.String(r.Get(root, "format", ""), "format");

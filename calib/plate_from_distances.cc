@@ -32,6 +32,18 @@ ceres::CostFunction* PairDistanceResidual::Create(int j, int g, double distance_
   return new ceres::AutoDiffCostFunction<PairDistanceResidual, 1, 12>(new PairDistanceResidual(j, g, distance_m));
 }
 
+ceres::Solver::Options LeastSquaresSolverOptions(int max_iterations) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-10;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  return so;
+}
+
 std::string SolverOptions::Validate() const {
   if (loss != "none" && loss != "huber" && loss != "cauchy")
     return fmt::format("loss: expected none, huber or cauchy, got '{}'", loss);
@@ -126,14 +138,7 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
                                  "to fix the 12 parameters",
                                  plate_name, pairs.size()));
 
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-10;
-  so.num_threads = 1;
-  so.logging_type = ceres::SILENT;
+  const ceres::Solver::Options so = LeastSquaresSolverOptions(options.max_iterations);
   auto build = [&](ceres::Problem& problem, double* p) {
     for (const PairDistance& d : distances) {
       ceres::LossFunction* loss = nullptr;

@@ -115,6 +115,10 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
 // `plate` (id frame) onto each view; mean over the views.
 double ProperRigidFitRms(const PerLeg<Vec3>& plate, const std::vector<JointView>& views);
 
+// The Levenberg-Marquardt settings both paper steps use (dense QR, tight
+// tolerances, one thread, silent).
+ceres::Solver::Options LeastSquaresSolverOptions(int max_iterations);
+
 // Numerical rank, condition and covariance-based standard deviations of a
 // solved ceres::Problem (helper shared by the steps).
 void FillRankAndCovariance(ceres::Problem& problem, double* parameters, int n, int residuals, StepSummary* s);

@@ -28,18 +28,7 @@ struct CompareArgs {
 };
 
 IdentificationParameters ReadParameters(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open (expected an sgcal-calibration JSON file)", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(ss.str());
-  } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
-  if (!j.is_object() || j.value("format", "") != "sgcal-calibration")
-    throw InputError(path, "format", "\"sgcal-calibration\"", j.is_object() && j.contains("format") ? j["format"].dump() : "nothing");
+  const json j = ReadJsonFile(path, "sgcal-calibration");
   if (!j.contains("parameters") || !j["parameters"].is_object())
     throw InputError(path, "parameters", "an object with the 30 parameters", "nothing");
   IdentificationParameters p;

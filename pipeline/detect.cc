@@ -204,10 +204,10 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
         l["line_uncertainty"] = cov;
         auto matrix = [](const auto& M) {
           json rows = json::array();
-          for (int r = 0; r < M.rows(); ++r) {
-            json row = json::array();
-            for (int c = 0; c < M.cols(); ++c) row.push_back(M(r, c));
-            rows.push_back(row);
+          for (int i = 0; i < M.rows(); ++i) {
+            json one = json::array();
+            for (int c = 0; c < M.cols(); ++c) one.push_back(M(i, c));
+            rows.push_back(one);
           }
           return rows;
         };

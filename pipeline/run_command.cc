@@ -180,18 +180,7 @@ const json* Find(const json& j, const std::string& path) {
 }  // namespace
 
 json LoadBaseline(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("--expect {}: cannot open (expected an sgcal-report JSON file)", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(ss.str());
-  } catch (const json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
-  }
-  if (!j.is_object() || j.value("format", "") != "sgcal-report")
-    throw InputError(path, "format", "\"sgcal-report\"", j.is_object() && j.contains("format") ? j["format"].dump() : "nothing");
+  const json j = ReadJsonFile(path, "sgcal-report");
   for (const char* f : {"accuracy.position_error_after_m", "accuracy.orientation_error_after_rad", "parameters"}) {
     const json* v = Find(j, f);
     if (!v) throw InputError(path, f, "the field", "nothing (missing)");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
@@ -149,6 +150,29 @@ void WriteTextFileAtomic(const std::string& path, const std::string& content) {
     }
   }
   Commit(tmp, path);
+}
+
+}  // namespace sgcal
+
+namespace sgcal {
+
+nlohmann::json ReadJsonFile(const std::string& path, const std::string& format) {
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open (expected {} JSON file)", path,
+                                 format.empty() ? std::string("a") : "an " + format));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::exception& e) {  // syntax errors, and numbers out of range (1e999)
+    throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
+  }
+  if (!format.empty() && (!j.is_object() || j.value("format", "") != format))
+    throw InputError(path, "format", "\"" + format + "\"",
+                     j.is_object() && j.contains("format") ? j["format"].dump() : "nothing");
+  return j;
 }
 
 }  // namespace sgcal

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <string>
+
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include <Eigen/Core>
@@ -46,5 +48,10 @@ struct FloatImage {
 FloatImage ReadFloatExr(const std::string& path);
 
 void WriteTextFileAtomic(const std::string& path, const std::string& content);
+
+// Reads a JSON file sgcal wrote. InputError naming the file when it cannot be
+// opened, is not valid JSON (numbers out of range included), or, when
+// `format` is not empty, is not an object whose "format" is `format`.
+nlohmann::json ReadJsonFile(const std::string& path, const std::string& format = "");
 
 }  // namespace sgcal
