@@ -67,9 +67,10 @@ void AddCalibrateCommand(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Identify the 30 kinematic parameters (Table 2, identification frames) from leg observations with the paper's "
-      "method: joint centres per camera (eq. 6) with a joint-clearance check, base joints from distances (eq. 7-9), "
-      "encoder offsets (eq. 10-11), effector joints. The a priori model comes from --scene.");
+      "Identify the 30 kinematic parameters (Table 2, identification frames) from leg observations, with the paper's "
+      "method (default: joint centres per camera (eq. 6) with a joint-clearance check, base joints from distances (eq. 7-9), "
+      "encoder offsets (eq. 10-11), effector joints) or --method ml (outline planes and leg lengths). The a priori model "
+      "comes from --scene.");
   cmd->add_option("--observations", a->observations, "Observations file (sgcal-observations JSON)")->required();
   cmd->add_option("--scene", a->scene_file, "Scene with the a priori model and camera placements (default: built-in 'deltalab')");
   cmd->add_option("--out", a->out, "Result file to write (sgcal-calibration JSON)")->required();

@@ -89,6 +89,12 @@ void RunRun(const RunArgs& a) {
                                                out.file("observations.json"), a.overlays ? out.file("overlays") : "",
                                                FrameProgress("detected"), a.threads);
   const double detect_s = Seconds(t0);
+  {
+    // Record the dataset as it will be found (beside the observations), not the staging path: same bytes every run.
+    json obs = ReadJsonFile(out.file("observations.json"), "sgcal-observations");
+    obs["dataset"] = "dataset";
+    WriteTextFileAtomic(out.file("observations.json"), obs.dump(2) + "\n");
+  }
   LogInfo("run: {}", detected.BriefReport());
   // 3. Calibrate, with each method asked for (the first one is the report's).
   std::vector<std::string> methods;
@@ -245,7 +251,7 @@ void AddRunCommand(CLI::App& app) {
         }
         return n ? std::string() : std::string("expected at least one method");
       });
-  cmd->add_option("--detector", a->detector, "baseline, devernay or model (default: devernay refined by the blurred-step fit)")
+  cmd->add_option("--detector", a->detector, "baseline, devernay or model (the default: devernay refined by a blurred-step fit with shading ramps)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));

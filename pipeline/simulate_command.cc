@@ -217,7 +217,7 @@ void AddSimulateCommand(CLI::App& app) {
       "simulate",
       "The paper's simulation study (section 4.3): noise with Table 1's standard deviations injected on the measured "
       "leg axes, encoder noise 3 um, a priori = model + uniform 2 mm, 15 poses with extreme leg lengths, 3 images per "
-      "pose, the paper's identification; mean gains beside Table 2 and dX, dE beside the paper's, for both readings "
+      "pose, the paper's identification (or --methods); mean gains beside Table 2 and dX, dE beside the paper's, for both readings "
       "of Table 1's angle unit. Writes DIR/simulation.json and a Figure 5-style plot.");
   cmd->add_option("--scene", a->scene_file, "Scene whose platform is the ground truth (default: built-in 'deltalab')");
   cmd->add_option("--protocol", a->protocol, "Protocol (only 'paper', section 4.3.2)")->check(CLI::IsMember({"paper"}));

@@ -107,3 +107,5 @@ set_tests_properties(cli.detect_model_free_accuracy PROPERTIES DEPENDS cli.detec
 add_test(NAME cli.compare_bad_result COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-calibration\"" --
          ${SGCAL_BIN} compare --result ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
          --truth ${PROJECT_SOURCE_DIR}/examples/deltalab.yaml)
+add_test(NAME cli.run_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_determinism.sh ${SGCAL_BIN}
+         ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_determinism)
