@@ -54,8 +54,10 @@ void BM_DetectLegs(benchmark::State& state, DetectorKind kind) {
 }
 void BM_DetectBaseline(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kPixelLeastSquares); }
 void BM_DetectDevernay(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kDevernayTls); }
+void BM_DetectModel(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kModelStep); }
 BENCHMARK(BM_DetectBaseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectDevernay)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectModel)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sgcal
