@@ -127,11 +127,6 @@ Iso3 Kabsch(const std::vector<Vec3>& src, const std::vector<Vec3>& dst) {
   return T;
 }
 
-ceres::LossFunction* MakeLoss(const BundleAdjustmentOptions& o) {
-  if (o.loss == "huber") return new ceres::HuberLoss(o.loss_scale);
-  if (o.loss == "cauchy") return new ceres::CauchyLoss(o.loss_scale);
-  return nullptr;
-}
 
 }  // namespace
 
@@ -221,9 +216,9 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
             for (int i = 0; i < 2; ++i) {
               const double eps_R = i == 0 ? R : -R;
               problem.AddResidualBlock(PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                                       MakeLoss(o), base.data(), cameras[c].data(), &bias);
+                                       MakeLoss(o.loss, o.loss_scale), base.data(), cameras[c].data(), &bias);
               problem.AddResidualBlock(
-                  PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane), MakeLoss(o),
+                  PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane), MakeLoss(o.loss, o.loss_scale),
                   eff.data(), cameras[c].data(), effectors[p.pose_index].data(), &bias);
               s.plane_residuals += 2;
             }
@@ -231,7 +226,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     for (auto& [k, q] : mean_q)
       for (int j = 1; j <= 6; ++j) {
         problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / o.encoder_sigma_m),
-                                 MakeLoss(o), base.data(), eff.data(), q0.data(), effectors[k].data());
+                                 MakeLoss(o.loss, o.loss_scale), base.data(), eff.data(), q0.data(), effectors[k].data());
         ++s.length_residuals;
       }
     if (!o.estimate_outline_bias && problem.HasParameterBlock(&bias)) problem.SetParameterBlockConstant(&bias);

@@ -24,35 +24,35 @@ OffsetsResult SolveEncoderOffsets(const std::vector<OffsetPlacementData>& placem
   ceres::Problem problem;
   std::set<int> constrained;
   int residuals = 0;
-  for (const OffsetPlacementData& pl : placements) {
-    for (int j = 1; j <= 6; ++j) {
+  // Every (placement, pair of legs of Q_alpha) with the poses at which both were measured.
+  struct PairSeries {
+    const OffsetPlacementData* pl;
+    int j, g;
+    std::vector<const PoseMeasurement*> poses;
+  };
+  std::vector<PairSeries> series;
+  for (const OffsetPlacementData& pl : placements)
+    for (int j = 1; j <= 6; ++j)
       for (int g = j + 1; g <= 6; ++g) {
-        const auto& Aj = pl.A_camera[static_cast<size_t>(j - 1)];
-        const auto& Ag = pl.A_camera[static_cast<size_t>(g - 1)];
-        if (!Aj || !Ag) continue;
-        const PoseMeasurement* prev = nullptr;
-        for (const PoseMeasurement& pm : pl.poses) {
-          const auto& mj = pm.legs[static_cast<size_t>(j - 1)];
-          const auto& mg = pm.legs[static_cast<size_t>(g - 1)];
-          if (!mj || !mg) continue;
-          if (prev) {
-            const AxisMeasurement& pj = *prev->legs[static_cast<size_t>(j - 1)];
-            const AxisMeasurement& pg = *prev->legs[static_cast<size_t>(g - 1)];
-            DistanceChangeResidual::Leg lj{*Aj, pj.u, mj->u, prev->encoder_m[static_cast<size_t>(j - 1)],
-                                           pm.encoder_m[static_cast<size_t>(j - 1)]};
-            DistanceChangeResidual::Leg lg{*Ag, pg.u, mg->u, prev->encoder_m[static_cast<size_t>(g - 1)],
-                                           pm.encoder_m[static_cast<size_t>(g - 1)]};
-            ceres::LossFunction* loss = nullptr;
-            if (options.loss == "huber") loss = new ceres::HuberLoss(options.loss_scale_m);
-            if (options.loss == "cauchy") loss = new ceres::CauchyLoss(options.loss_scale_m);
-            problem.AddResidualBlock(DistanceChangeResidual::Create(j, g, lj, lg), loss, q0.data());
-            ++residuals;
-            constrained.insert(j);
-            constrained.insert(g);
-          }
-          prev = &pm;
-        }
+        if (!pl.A_camera[static_cast<size_t>(j - 1)] || !pl.A_camera[static_cast<size_t>(g - 1)]) continue;
+        PairSeries ps{&pl, j, g, {}};
+        for (const PoseMeasurement& pm : pl.poses)
+          if (pm.legs[static_cast<size_t>(j - 1)] && pm.legs[static_cast<size_t>(g - 1)]) ps.poses.push_back(&pm);
+        series.push_back(std::move(ps));
       }
+  for (const PairSeries& ps : series) {
+    const size_t j = static_cast<size_t>(ps.j - 1), g = static_cast<size_t>(ps.g - 1);
+    for (size_t k = 1; k < ps.poses.size(); ++k) {
+      const PoseMeasurement &prev = *ps.poses[k - 1], &pm = *ps.poses[k];
+      const DistanceChangeResidual::Leg lj{*ps.pl->A_camera[j], prev.legs[j]->u, pm.legs[j]->u, prev.encoder_m[j],
+                                           pm.encoder_m[j]};
+      const DistanceChangeResidual::Leg lg{*ps.pl->A_camera[g], prev.legs[g]->u, pm.legs[g]->u, prev.encoder_m[g],
+                                           pm.encoder_m[g]};
+      ceres::LossFunction* loss = MakeLoss(options.loss, options.loss_scale_m);
+      problem.AddResidualBlock(DistanceChangeResidual::Create(ps.j, ps.g, lj, lg), loss, q0.data());
+      ++residuals;
+      constrained.insert(ps.j);
+      constrained.insert(ps.g);
     }
   }
   std::string missing;
@@ -86,33 +86,23 @@ OffsetsResult SolveEncoderOffsets(const std::vector<OffsetPlacementData>& placem
                                "do not move the legs enough to separate the offsets",
                                s.rank, s.condition));
   for (size_t j = 0; j < 6; ++j) out.q0_m[j] = q0[j];
-  // Mean effector distances per placement and pair (eq. 10 with the offsets found).
-  for (const OffsetPlacementData& pl : placements) {
-    for (int j = 1; j <= 6; ++j) {
-      for (int g = j + 1; g <= 6; ++g) {
-        const auto& Aj = pl.A_camera[static_cast<size_t>(j - 1)];
-        const auto& Ag = pl.A_camera[static_cast<size_t>(g - 1)];
-        if (!Aj || !Ag) continue;
-        double sum = 0.0;
-        int n = 0;
-        for (const PoseMeasurement& pm : pl.poses) {
-          const auto& mj = pm.legs[static_cast<size_t>(j - 1)];
-          const auto& mg = pm.legs[static_cast<size_t>(g - 1)];
-          if (!mj || !mg) continue;
-          const Vec3 Bj = *Aj + (pm.encoder_m[static_cast<size_t>(j - 1)] + q0[static_cast<size_t>(j - 1)]) * mj->u;
-          const Vec3 Bg = *Ag + (pm.encoder_m[static_cast<size_t>(g - 1)] + q0[static_cast<size_t>(g - 1)]) * mg->u;
-          sum += (Bj - Bg).norm();
-          ++n;
-        }
-        if (n > 0) out.effector_distances.push_back({j, g, pl.placement, sum / n});
-      }
-    }
+  // Eq. 10 with the offsets found: B_jk in the camera frame of its placement.
+  auto B = [&](const OffsetPlacementData& pl, const PoseMeasurement& pm, size_t j) {
+    return Vec3(*pl.A_camera[j] + (pm.encoder_m[j] + q0[j]) * pm.legs[j]->u);
+  };
+  // Mean |B_j - B_g| per placement and pair, for the effector plate (eq. 7-9).
+  for (const PairSeries& ps : series) {
+    if (ps.poses.empty()) continue;
+    double sum = 0.0;
+    for (const PoseMeasurement* pm : ps.poses)
+      sum += (B(*ps.pl, *pm, static_cast<size_t>(ps.j - 1)) - B(*ps.pl, *pm, static_cast<size_t>(ps.g - 1))).norm();
+    out.effector_distances.push_back({ps.j, ps.g, ps.pl->placement, sum / static_cast<double>(ps.poses.size())});
   }
   for (const OffsetPlacementData& pl : placements)
     for (const PoseMeasurement& pm : pl.poses) {
       JointView view;
       for (size_t j = 0; j < 6; ++j)
-        if (pl.A_camera[j] && pm.legs[j]) view.push_back({static_cast<int>(j) + 1, *pl.A_camera[j] + (pm.encoder_m[j] + q0[j]) * pm.legs[j]->u});
+        if (pl.A_camera[j] && pm.legs[j]) view.push_back({static_cast<int>(j) + 1, B(pl, pm, j)});
       if (view.size() >= 3) out.effector_views.push_back(std::move(view));
     }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -193,7 +193,7 @@ nlohmann::json StepJson(const StepSummary& s) {
 }
 }  // namespace
 
-std::string CalibrationResultJson(const CalibrationSummary& s) {
+nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
   using nlohmann::json;
   json params = json::object(), initial = json::object();
   for (int i = 0; i < kNumParameters; ++i) {
@@ -238,7 +238,7 @@ std::string CalibrationResultJson(const CalibrationSummary& s) {
     out["length_rms_m"] = s.ml->length_rms_m;
     out["outline_bias_rad"] = s.ml->outline_bias_rad;
   }
-  return out.dump(2) + "\n";
+  return out;
 }
 
 }  // namespace sgcal

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <optional>
+
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -72,7 +74,7 @@ CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measureme
 // placement's camera name. InputError naming the frame otherwise.
 void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene, const std::string& file);
 
-// The result file of conventions.md ("sgcal-calibration"), as JSON text.
-std::string CalibrationResultJson(const CalibrationSummary& summary);
+// The result file of conventions.md ("sgcal-calibration").
+nlohmann::json CalibrationResultJson(const CalibrationSummary& summary);
 
 }  // namespace sgcal

@@ -32,6 +32,12 @@ ceres::CostFunction* PairDistanceResidual::Create(int j, int g, double distance_
   return new ceres::AutoDiffCostFunction<PairDistanceResidual, 1, 12>(new PairDistanceResidual(j, g, distance_m));
 }
 
+ceres::LossFunction* MakeLoss(const std::string& name, double scale) {
+  if (name == "huber") return new ceres::HuberLoss(scale);
+  if (name == "cauchy") return new ceres::CauchyLoss(scale);
+  return nullptr;
+}
+
 ceres::Solver::Options LeastSquaresSolverOptions(int max_iterations) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -141,9 +147,7 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
   const ceres::Solver::Options so = LeastSquaresSolverOptions(options.max_iterations);
   auto build = [&](ceres::Problem& problem, double* p) {
     for (const PairDistance& d : distances) {
-      ceres::LossFunction* loss = nullptr;
-      if (options.loss == "huber") loss = new ceres::HuberLoss(options.loss_scale_m);
-      if (options.loss == "cauchy") loss = new ceres::CauchyLoss(options.loss_scale_m);
+      ceres::LossFunction* loss = MakeLoss(options.loss, options.loss_scale_m);
       problem.AddResidualBlock(PairDistanceResidual::Create(d.j, d.g, d.distance_m), loss, p);
     }
   };
@@ -206,8 +210,8 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
   FillRankAndCovariance(problem, p.data(), 12, s.residuals, &s);
   // Report equations far beyond the others (robust spread of the residuals).
   std::vector<double> res;
+  const PerLeg<Vec3> P = JointsFromPlateParameters(p);
   for (const PairDistance& d : distances) {
-    const PerLeg<Vec3> P = JointsFromPlateParameters(p);
     res.push_back(d.distance_m - (P[static_cast<size_t>(d.j - 1)] - P[static_cast<size_t>(d.g - 1)]).norm());
   }
   std::vector<double> absr;

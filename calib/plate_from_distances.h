@@ -115,6 +115,10 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
 // `plate` (id frame) onto each view; mean over the views.
 double ProperRigidFitRms(const PerLeg<Vec3>& plate, const std::vector<JointView>& views);
 
+// A robust loss by name ("none" -> nullptr, "huber", "cauchy") at `scale`
+// (owned by the problem it is given to).
+ceres::LossFunction* MakeLoss(const std::string& name, double scale);
+
 // The Levenberg-Marquardt settings both paper steps use (dense QR, tight
 // tolerances, one thread, silent).
 ceres::Solver::Options LeastSquaresSolverOptions(int max_iterations);

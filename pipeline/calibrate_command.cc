@@ -35,12 +35,13 @@ void RunCalibrate(const CalibrateArgs& a) {
   if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
   LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
           scene.name, a.method, a.axis_point);
-  const CalibrationSummary s = CalibrateObservationsFile(a.observations, scene, o);
+  const CalibrationSummary s =
+      CalibrateMeasurements(LoadMeasurements(a.observations, scene, o.axis_point), a.observations, scene, o);
   if (a.full_report)
     std::fprintf(stderr, "%s", s.FullReport().c_str());
   else
     LogDebug("{}", s.FullReport());
-  WriteTextFileAtomic(a.out, CalibrationResultJson(s));
+  WriteTextFileAtomic(a.out, CalibrationResultJson(s).dump(2) + "\n");
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
   for (const PlacementReport& p : s.placements)
     for (const JointCentreFit& f : p.joints)
@@ -52,12 +53,16 @@ void RunCalibrate(const CalibrateArgs& a) {
 
 }  // namespace
 
-CalibrationSummary CalibrateObservationsFile(const std::string& file, const Scene& scene, const CalibrationOptions& o) {
+std::vector<PlacementMeasurements> LoadMeasurements(const std::string& file, const Scene& scene, AxisPoint axis_point) {
   const ObservationSet set = LoadObservations(file);
   CheckObservationsAgainstScene(set, scene, file);
-  const auto grouped = GroupByPose(set, o.axis_point, file);
+  return GroupByPose(set, axis_point, file);
+}
+
+CalibrationSummary CalibrateMeasurements(const std::vector<PlacementMeasurements>& measurements, const std::string& file,
+                                         const Scene& scene, const CalibrationOptions& o) {
   try {
-    return Calibrate(grouped, scene.platform, o);
+    return Calibrate(measurements, scene.platform, o);
   } catch (const InputError& e) {
     throw InputError(file + ": " + e.what());  // too little data for the identifiability conditions
   }

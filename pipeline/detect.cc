@@ -6,8 +6,6 @@
 #include <mutex>
 #include <thread>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -24,18 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-json ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open (expected a JSON file)", path.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  try {
-    return json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
-  }
-}
 
 // A required field of a frame JSON, with the file and field in the error.
 const json& Field(const json& j, const std::string& key, const fs::path& file, const std::string& prefix = "") {
@@ -124,9 +110,7 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path dir(dataset_dir);
   const fs::path manifest_path = dir / "manifest.json";
-  const json manifest = ReadJson(manifest_path);
-  if (!manifest.is_object() || manifest.value("format", "") != "sgcal-dataset")
-    throw InputError(manifest_path.string(), "format", "'sgcal-dataset'", manifest.is_object() && manifest.contains("format") ? manifest["format"].dump() : "nothing");
+  const json manifest = ReadJsonFile(manifest_path.string(), "sgcal-dataset");
   const json& frames = Field(manifest, "frames", manifest_path);
   if (!frames.is_array()) throw InputError(manifest_path.string(), "frames", "a list", frames.dump().substr(0, 40));
   const Scene scene = LoadSceneFile(scene_file.empty() ? (dir / "scene.yaml").string() : scene_file);
@@ -149,7 +133,7 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
     const std::string where = fmt::format("frames[{}]", f);
     const fs::path truth_path = dir / Field(entry, "truth", manifest_path, where + ".").get<std::string>();
     const fs::path image_path = dir / Field(entry, "image", manifest_path, where + ".").get<std::string>();
-    const json frame = ReadJson(truth_path);
+    const json frame = ReadJsonFile(truth_path.string());
     const json& cam_json = Field(frame, "camera", truth_path);
     const std::string cam_name = Field(cam_json, "name", truth_path, "camera.").get<std::string>();
     const Camera* nominal = nullptr;
@@ -273,7 +257,11 @@ DetectSummary DetectDataset(const std::string& dataset_dir, const std::string& s
     ++summary.frames;
   }
   const json out = {{"format", "sgcal-observations"}, {"version", 1}, {"detector", ToString(options.kind)},
-                    {"dataset", dataset_dir},         {"frames", out_frames}};
+                    // Relative to the observations file, so a folder of both can move (and same bytes every run).
+                    {"dataset", fs::absolute(dir).lexically_normal()
+                                    .lexically_relative(fs::absolute(fs::path(out_json)).parent_path().lexically_normal())
+                                    .generic_string()},
+                    {"frames", out_frames}};
   WriteTextFileAtomic(out_json, out.dump(2) + "\n");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

@@ -89,12 +89,6 @@ void RunRun(const RunArgs& a) {
                                                out.file("observations.json"), a.overlays ? out.file("overlays") : "",
                                                FrameProgress("detected"), a.threads);
   const double detect_s = Seconds(t0);
-  {
-    // Record the dataset as it will be found (beside the observations), not the staging path: same bytes every run.
-    json obs = ReadJsonFile(out.file("observations.json"), "sgcal-observations");
-    obs["dataset"] = "dataset";
-    WriteTextFileAtomic(out.file("observations.json"), obs.dump(2) + "\n");
-  }
   LogInfo("run: {}", detected.BriefReport());
   // 3. Calibrate, with each method asked for (the first one is the report's).
   std::vector<std::string> methods;
@@ -118,13 +112,16 @@ void RunRun(const RunArgs& a) {
                  {"detection", {{"frames", detected.frames}, {"legs", detected.legs}, {"legs_ok", detected.legs_ok}}}};
   json per_method = json::object();
   std::string lines;
-  double calibrate_s = 0.0;
+  t0 = std::chrono::steady_clock::now();
+  const std::vector<PlacementMeasurements> measurements =
+      LoadMeasurements(out.file("observations.json"), a_priori, ParseAxisPoint(a.axis_point));
+  double calibrate_s = Seconds(t0);
   for (size_t mi = 0; mi < methods.size(); ++mi) {
     CalibrationOptions co;
     co.method = methods[mi];
     co.axis_point = ParseAxisPoint(a.axis_point);
     t0 = std::chrono::steady_clock::now();
-    const CalibrationSummary cal = CalibrateObservationsFile(out.file("observations.json"), a_priori, co);
+    const CalibrationSummary cal = CalibrateMeasurements(measurements, out.file("observations.json"), a_priori, co);
     calibrate_s += Seconds(t0);
     LogDebug("{}", cal.FullReport());
     const AccuracySummary before = EvaluateAccuracy(gt, cal.initial, scene.platform, readings);
@@ -134,14 +131,14 @@ void RunRun(const RunArgs& a) {
     json m = {{"method", cal.method},
               {"parameters", ParametersReportJson(gt, cal.initial, cal.identified)},
               {"accuracy", AccuracyJson(before, after)},
-              {"calibration", json::parse(CalibrationResultJson(cal))}};
+              {"calibration", CalibrationResultJson(cal)}};
     if (after.poses == 0) m["accuracy"]["position_error_after_m"] = m["accuracy"]["orientation_error_after_rad"] = nullptr;
     if (mi == 0) {
-      WriteTextFileAtomic(out.file("calibration.json"), CalibrationResultJson(cal));
+      WriteTextFileAtomic(out.file("calibration.json"), m["calibration"].dump(2) + "\n");
       for (auto it = m.begin(); it != m.end(); ++it) report[it.key()] = it.value();
       std::printf("method %s:\n%s", cal.method.c_str(), Table2Text(gt, cal.initial, cal.identified).c_str());
     } else {
-      WriteTextFileAtomic(out.file("calibration_" + cal.method + ".json"), CalibrationResultJson(cal));
+      WriteTextFileAtomic(out.file("calibration_" + cal.method + ".json"), m["calibration"].dump(2) + "\n");
     }
     lines += fmt::format("{:<6} dX (eq. 13, mean over {} random poses) {:.4f} -> {} mm, dE (eq. 14) {:.5f} -> {} rad\n",
                          cal.method, after.poses, before.mean_position_error_m * 1e3,

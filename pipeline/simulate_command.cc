@@ -79,8 +79,7 @@ double XyGainDistance(const ReadingSummary& r) {
 void SaveTrial(const fs::path& dir, const Scene& scene, const TrialResult& tr) {
   fs::create_directories(dir);
   SaveObservations(tr.observations, (dir / "observations.json").string());
-  Scene truth = scene;
-  WriteTextFileAtomic((dir / "truth.yaml").string(), SceneToYaml(truth));
+  WriteTextFileAtomic((dir / "truth.yaml").string(), SceneToYaml(scene));
   if (tr.a_priori) {
     Scene apriori = scene;
     apriori.platform = *tr.a_priori;
@@ -91,8 +90,7 @@ void SaveTrial(const fs::path& dir, const Scene& scene, const TrialResult& tr) {
                    {"parameters", ParametersJson(tr.ground_truth)}};
   WriteTextFileAtomic((dir / "ground_truth.json").string(), gt.dump(2) + "\n");
   if (tr.ok) {
-    json id = json::parse(CalibrationResultJson(tr.calibration));
-    WriteTextFileAtomic((dir / "calibration.json").string(), id.dump(2) + "\n");
+    WriteTextFileAtomic((dir / "calibration.json").string(), CalibrationResultJson(tr.calibration).dump(2) + "\n");
   }
 }
 

@@ -96,7 +96,7 @@ add_test(NAME cli.simulate_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simulat
 # The whole pipeline on a small scene against its committed baseline (sgcal run --expect).
 add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within tolerance of the baseline" --
          ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8
-         --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json --expect-tolerance 0.5
+         --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json
          --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)
 add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
 set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)

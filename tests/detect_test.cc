@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/dataset.h"
+#include "render/image_io.h"
 #include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
 #include "tests/test_util.h"
@@ -22,12 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return json::parse(ss.str());
-}
+json Read(const fs::path& p) { return ReadJsonFile(p.string()); }
 
 class DetectTest : public ::testing::Test {
  protected:
