@@ -13,6 +13,7 @@ option(SGCAL_WERROR "Treat compiler warnings as errors (CI sets this)" OFF)
 option(SGCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SGCAL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SGCAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SGCAL_BUILD_RENDER "Build the OpenGL renderer (render/) and the commands that need it; OFF builds vision, calib and the other commands without OSMesa/EGL/GL" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 include(cmake/SgcalWarnings.cmake)
@@ -28,13 +29,18 @@ if(NOT CLI11_FOUND)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 
-# One library per part; dependencies point one way:
-#   scenes <- render <- vision <- calib <- pipeline
+# One library per part; dependencies point one way (docs/architecture.md):
+#   scenes <- io <- {render, vision, calib} <- pipeline
+# render, vision and calib do not depend on one another.
 add_subdirectory(scenes)
-add_subdirectory(render)
+add_subdirectory(io)
+if(SGCAL_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
 add_subdirectory(vision)
 add_subdirectory(calib)
 add_subdirectory(pipeline)
+include(cmake/SgcalLayers.cmake)
 
 if(SGCAL_BUILD_TESTS)
   enable_testing()

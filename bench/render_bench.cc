@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "render/image_io.h"
+#include "io/image_io.h"
 #include "render/renderer.h"
 #include "render/sensor_model.h"
 #include "scenes/default_scene.h"

@@ -1,6 +1,6 @@
-add_library(sgcal_calib evaluation.cc observations.cc joint_centre.cc plate_from_distances.cc encoder_offsets.cc
+add_library(sgcal_calib calibration_report.cc evaluation.cc measurements.cc joint_centre.cc plate_from_distances.cc encoder_offsets.cc
                         paper_calibration.cc bundle_adjustment.cc simulation.cc)
 sgcal_target_defaults(sgcal_calib)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)
-target_link_libraries(sgcal_calib PUBLIC sgcal_vision Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(sgcal_calib PUBLIC sgcal_scenes sgcal_io Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads)

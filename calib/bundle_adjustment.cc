@@ -85,8 +85,6 @@ ceres::CostFunction* LegLengthResidual::Create(int joint, double q, double inv_s
 std::string BundleAdjustmentOptions::Validate() const {
   if (!(encoder_sigma_m > 0.0)) return fmt::format("encoder sigma: expected > 0 m, got {}", encoder_sigma_m);
   if (max_iterations < 1) return fmt::format("max iterations: expected >= 1, got {}", max_iterations);
-  if (loss != "none" && loss != "huber" && loss != "cauchy")
-    return fmt::format("loss: expected none, huber or cauchy, got '{}'", loss);
   if (!(loss_scale > 0.0)) return fmt::format("loss scale: expected > 0, got {}", loss_scale);
   return "";
 }

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "calib/observations.h"
+#include "calib/measurements.h"
 #include "calib/plate_from_distances.h"
 #include "scenes/identification.h"
 
@@ -35,7 +35,7 @@ namespace sgcal {
 struct BundleAdjustmentOptions {
   double encoder_sigma_m = 2e-6;   // leg-length residual weight (3 um uniform half-width / sqrt 3)
   int max_iterations = 100;
-  std::string loss = "cauchy";     // none | huber | cauchy, on the normalised residuals
+  RobustLoss loss = RobustLoss::kCauchy;  // on the normalised residuals
   double loss_scale = 3.0;         // in sigmas
   // Estimate one outline bias b (rad): every detected outline sits b * |X|
   // inside the true silhouette (a shading bias of the edge detector makes legs

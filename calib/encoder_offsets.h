@@ -16,7 +16,7 @@
 #include <optional>
 #include <vector>
 
-#include "calib/observations.h"
+#include "calib/measurements.h"
 #include "calib/plate_from_distances.h"
 
 namespace sgcal {

@@ -49,6 +49,16 @@ std::string JointCentreOptions::Validate() const {
   return "";
 }
 
+const char* ToString(ClearanceVerdict v) {
+  switch (v) {
+    case ClearanceVerdict::kNoClearance: return "no clearance";
+    case ClearanceVerdict::kPossibleClearance: return "possible clearance";
+    case ClearanceVerdict::kClearance: return "clearance";
+    case ClearanceVerdict::kNoiseUnknown: break;
+  }
+  return "noise unknown";
+}
+
 JointCentreFit FitJointCentre(int leg, const std::vector<AxisMeasurement>& axes, const std::vector<int>& pose_indices,
                               const JointCentreOptions& options) {
   SGCAL_CHECK(axes.size() == pose_indices.size(), "one pose index per axis");
@@ -116,11 +126,11 @@ JointCentreFit FitJointCentre(int leg, const std::vector<AxisMeasurement>& axes,
     fit.expected_rms_m = std::sqrt(sum_var / T);
     const double dof = std::max(1.0, 2.0 * T - 3.0);
     fit.noise_ratio = std::sqrt(sum_d2 / sum_var * 2.0 * T / dof);
-    fit.verdict = fit.noise_ratio <= options.clearance_warn_ratio   ? "no clearance"
-                  : fit.noise_ratio <= options.clearance_fail_ratio ? "possible clearance"
-                                                                     : "clearance";
+    fit.verdict = fit.noise_ratio <= options.clearance_warn_ratio   ? ClearanceVerdict::kNoClearance
+                  : fit.noise_ratio <= options.clearance_fail_ratio ? ClearanceVerdict::kPossibleClearance
+                                                                     : ClearanceVerdict::kClearance;
   } else {
-    fit.verdict = "noise unknown";
+    fit.verdict = ClearanceVerdict::kNoiseUnknown;
   }
   return fit;
 }

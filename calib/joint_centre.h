@@ -21,7 +21,7 @@
 
 #include <Eigen/Core>
 
-#include "calib/observations.h"
+#include "calib/measurements.h"
 
 namespace sgcal {
 
@@ -36,6 +36,11 @@ struct JointCentreOptions {
   std::string Validate() const;
 };
 
+// Eq. 6's joint-clearance check: the ratio r of the distance RMS to what the
+// axis noise predicts, against the options' thresholds.
+enum class ClearanceVerdict { kNoClearance, kPossibleClearance, kClearance, kNoiseUnknown };
+const char* ToString(ClearanceVerdict v);  // "no clearance", "possible clearance", "clearance", "noise unknown"
+
 struct JointCentreFit {
   int leg = 0;                      // 1..6
   Vec3 centre = Vec3::Zero();       // in the camera frame of the placement
@@ -46,7 +51,7 @@ struct JointCentreFit {
   double expected_rms_m = 0.0;      // sqrt(mean trace S_k); 0 when no covariance
   double noise_ratio = 0.0;         // r above; 0 when no covariance
   double condition = 0.0;           // sigma_max / sigma_min of the stacked matrix
-  std::string verdict;              // "no clearance", "possible clearance", "clearance", "noise unknown"
+  ClearanceVerdict verdict = ClearanceVerdict::kNoiseUnknown;
 };
 
 // `axes[k]` with `pose_indices[k]` (for reporting). Needs at least 2 poses

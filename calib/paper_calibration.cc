@@ -10,8 +10,15 @@
 
 namespace sgcal {
 
+const char* ToString(CalibrationMethod m) { return m == CalibrationMethod::kMaximumLikelihood ? "ml" : "paper"; }
+
+std::optional<CalibrationMethod> ParseCalibrationMethod(const std::string& name) {
+  for (CalibrationMethod m : {CalibrationMethod::kPaper, CalibrationMethod::kMaximumLikelihood})
+    if (name == ToString(m)) return m;
+  return std::nullopt;
+}
+
 std::string CalibrationOptions::Validate() const {
-  if (method != "paper" && method != "ml") return fmt::format("method: expected paper or ml, got '{}'", method);
   if (std::string e = ml.Validate(); !e.empty()) return e;
   if (min_poses_per_leg < 2) return fmt::format("min_poses_per_leg: expected >= 2, got {}", min_poses_per_leg);
   if (std::string e = joint_centre.Validate(); !e.empty()) return e;
@@ -24,11 +31,11 @@ std::string CalibrationSummary::BriefReport() const {
   for (const PlacementReport& p : placements)
     for (const JointCentreFit& f : p.joints) {
       ++joints;
-      if (f.verdict == "no clearance" || f.verdict == "noise unknown") ++clear;
+      if (f.verdict == ClearanceVerdict::kNoClearance || f.verdict == ClearanceVerdict::kNoiseUnknown) ++clear;
     }
   return fmt::format("method {} (axis point M_{}): {} placements, {} joint centres ({} without clearance), base RMS "
                      "{:.2f} um, offsets RMS {:.2f} um, effector RMS {:.2f} um, {:.3f} s",
-                     method, ToString(axis_point), placements.size(), joints, clear, base.rms_m * 1e6,
+                     ToString(method), ToString(axis_point), placements.size(), joints, clear, base.rms_m * 1e6,
                      offsets.rms_m * 1e6, effector.rms_m * 1e6, seconds);
 }
 
@@ -53,7 +60,7 @@ std::string CalibrationSummary::FullReport() const {
       s += fmt::format("    A{}: {} poses, distance RMS {:.1f} um", f.leg, f.poses_used, f.rms_m * 1e6);
       if (f.expected_rms_m > 0.0)
         s += fmt::format(" (noise predicts {:.1f} um, ratio {:.2f})", f.expected_rms_m * 1e6, f.noise_ratio);
-      s += fmt::format(", condition {:.3g}: {}", f.condition, f.verdict);
+      s += fmt::format(", condition {:.3g}: {}", f.condition, ToString(f.verdict));
       if (!f.outlier_poses.empty()) {
         s += "; outlier poses left out:";
         for (int k : f.outlier_poses) s += fmt::format(" {}", k);
@@ -65,22 +72,6 @@ std::string CalibrationSummary::FullReport() const {
   s += "Step 3, encoder offsets (eq. 10-11):\n  " + offsets.FullReport();
   s += "        effector joints (eq. 6-9):\n  " + effector.FullReport();
   return s;
-}
-
-void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene, const std::string& file) {
-  for (size_t f = 0; f < set.frames.size(); ++f) {
-    const FrameObservation& fr = set.frames[f];
-    const std::string fp = fmt::format("frames[{}]", f);
-    if (fr.camera_placement >= static_cast<int>(scene.cameras.size()))
-      throw InputError(file, fp + ".camera_placement",
-                       fmt::format("a placement of scene '{}' (0..{})", scene.name, scene.cameras.size() - 1),
-                       std::to_string(fr.camera_placement));
-    const Camera& cam = scene.cameras[static_cast<size_t>(fr.camera_placement)];
-    if (fr.camera != cam.name)
-      throw InputError(file, fp + ".camera",
-                       fmt::format("'{}' (placement {} of scene '{}')", cam.name, fr.camera_placement, scene.name),
-                       "'" + fr.camera + "'");
-  }
 }
 
 CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
@@ -161,11 +152,11 @@ CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& meas
 CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                              const CalibrationOptions& options) {
   if (const std::string e = options.Validate(); !e.empty()) throw InputError("calibration options: " + e);
-  if (options.method == "paper") return CalibratePaper(measurements, a_priori, options);
+  if (options.method == CalibrationMethod::kPaper) return CalibratePaper(measurements, a_priori, options);
   const auto t0 = std::chrono::steady_clock::now();
   if (measurements.empty()) throw InputError("calibration: no observations");
   CalibrationSummary out;
-  out.method = "ml";
+  out.method = CalibrationMethod::kMaximumLikelihood;
   out.axis_point = options.axis_point;
   out.initial = ParametersFromPlatform(a_priori);
   out.ml = CalibrateBundleAdjustment(measurements, a_priori, options.ml);
@@ -212,7 +203,7 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
                         {"expected_rms_m", f.expected_rms_m},
                         {"noise_ratio", f.noise_ratio},
                         {"condition", f.condition},
-                        {"verdict", f.verdict}});
+                        {"verdict", ToString(f.verdict)}});
     placements.push_back({{"placement", p.placement},
                           {"camera", p.camera},
                           {"poses", p.poses},
@@ -222,7 +213,7 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
   }
   const json root = {{"format", "sgcal-calibration"},
                      {"version", 1},
-                     {"method", s.method},
+                     {"method", ToString(s.method)},
                      {"axis_point", ToString(s.axis_point)},
                      {"parameters", params},
                      {"initial_parameters", initial},
@@ -239,6 +230,15 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
     out["outline_bias_rad"] = s.ml->outline_bias_rad;
   }
   return out;
+}
+
+CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
+                             const CalibrationOptions& options, const std::string& source_name) {
+  try {
+    return Calibrate(measurements, a_priori, options);
+  } catch (const InputError& e) {
+    throw InputError(source_name + ": " + e.what());  // too little data for the identifiability conditions
+  }
 }
 
 }  // namespace sgcal

@@ -20,15 +20,22 @@
 #include "calib/bundle_adjustment.h"
 #include "calib/encoder_offsets.h"
 #include "calib/joint_centre.h"
-#include "calib/observations.h"
+#include "calib/measurements.h"
 #include "calib/plate_from_distances.h"
 #include "scenes/identification.h"
 #include "scenes/scene.h"
 
 namespace sgcal {
 
+// The identification methods: the paper's two steps through the leg axes
+// (sections 3.2-3.3), or maximum likelihood on the outline planes
+// (calib/bundle_adjustment.h).
+enum class CalibrationMethod { kPaper, kMaximumLikelihood };
+const char* ToString(CalibrationMethod m);                             // "paper", "ml"
+std::optional<CalibrationMethod> ParseCalibrationMethod(const std::string& name);  // nothing for another word
+
 struct CalibrationOptions {
-  std::string method = "paper";           // "paper" (sections 3.2-3.3) or "ml" (calib/bundle_adjustment.h)
+  CalibrationMethod method = CalibrationMethod::kPaper;
   BundleAdjustmentOptions ml;
   AxisPoint axis_point = AxisPoint::kLs;  // which point of eq. 5 feeds eq. 6 (Table 1: LS is the better one)
   int min_poses_per_leg = 3;              // a leg seen at fewer poses of a placement is left out of Q_alpha
@@ -47,7 +54,7 @@ struct PlacementReport {
 };
 
 struct CalibrationSummary {
-  std::string method = "paper";
+  CalibrationMethod method = CalibrationMethod::kPaper;
   AxisPoint axis_point = AxisPoint::kLs;
   std::vector<PlacementReport> placements;
   StepSummary base;       // eq. 9
@@ -69,10 +76,10 @@ CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& meas
 // Dispatches on options.method.
 CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                              const CalibrationOptions& options);
-
-// Observations against a scene: placements must exist and carry that
-// placement's camera name. InputError naming the frame otherwise.
-void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene, const std::string& file);
+// The same, with `source_name` (the observations file) named in the
+// identifiability refusals.
+CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
+                             const CalibrationOptions& options, const std::string& source_name);
 
 // The result file of conventions.md ("sgcal-calibration").
 nlohmann::json CalibrationResultJson(const CalibrationSummary& summary);

@@ -32,9 +32,24 @@ ceres::CostFunction* PairDistanceResidual::Create(int j, int g, double distance_
   return new ceres::AutoDiffCostFunction<PairDistanceResidual, 1, 12>(new PairDistanceResidual(j, g, distance_m));
 }
 
-ceres::LossFunction* MakeLoss(const std::string& name, double scale) {
-  if (name == "huber") return new ceres::HuberLoss(scale);
-  if (name == "cauchy") return new ceres::CauchyLoss(scale);
+const char* ToString(RobustLoss loss) {
+  switch (loss) {
+    case RobustLoss::kHuber: return "huber";
+    case RobustLoss::kCauchy: return "cauchy";
+    case RobustLoss::kNone: break;
+  }
+  return "none";
+}
+
+std::optional<RobustLoss> ParseRobustLoss(const std::string& name) {
+  for (RobustLoss l : {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy})
+    if (name == ToString(l)) return l;
+  return std::nullopt;
+}
+
+ceres::LossFunction* MakeLoss(RobustLoss loss, double scale) {
+  if (loss == RobustLoss::kHuber) return new ceres::HuberLoss(scale);
+  if (loss == RobustLoss::kCauchy) return new ceres::CauchyLoss(scale);
   return nullptr;
 }
 
@@ -51,8 +66,6 @@ ceres::Solver::Options LeastSquaresSolverOptions(int max_iterations) {
 }
 
 std::string SolverOptions::Validate() const {
-  if (loss != "none" && loss != "huber" && loss != "cauchy")
-    return fmt::format("loss: expected none, huber or cauchy, got '{}'", loss);
   if (!(loss_scale_m > 0.0)) return fmt::format("loss scale: expected > 0 m, got {}", loss_scale_m);
   if (max_iterations < 1) return fmt::format("max iterations: expected >= 1, got {}", max_iterations);
   return "";

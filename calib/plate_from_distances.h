@@ -22,6 +22,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,8 +75,13 @@ struct PairDistanceResidual {
   double d_;
 };
 
+// Robust losses on the residuals (ceres::HuberLoss, ceres::CauchyLoss).
+enum class RobustLoss { kNone, kHuber, kCauchy };
+const char* ToString(RobustLoss loss);                       // "none", "huber", "cauchy"
+std::optional<RobustLoss> ParseRobustLoss(const std::string& name);  // nothing for another word
+
 struct SolverOptions {
-  std::string loss = "none";     // none | huber | cauchy
+  RobustLoss loss = RobustLoss::kNone;
   double loss_scale_m = 1e-4;    // where the robust loss starts to bend
   int max_iterations = 500;
   std::string Validate() const;
@@ -115,9 +121,8 @@ PerLeg<Vec3> PlateFromDistances(const std::vector<PairDistance>& distances, cons
 // `plate` (id frame) onto each view; mean over the views.
 double ProperRigidFitRms(const PerLeg<Vec3>& plate, const std::vector<JointView>& views);
 
-// A robust loss by name ("none" -> nullptr, "huber", "cauchy") at `scale`
-// (owned by the problem it is given to).
-ceres::LossFunction* MakeLoss(const std::string& name, double scale);
+// The robust loss at `scale` (kNone -> nullptr; owned by the problem it is given to).
+ceres::LossFunction* MakeLoss(RobustLoss loss, double scale);
 
 // The Levenberg-Marquardt settings both paper steps use (dense QR, tight
 // tolerances, one thread, silent).

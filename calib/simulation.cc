@@ -2,17 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <numbers>
-#include <thread>
 #include <chrono>
-#include <condition_variable>
 
 #include <fmt/format.h>
 
 #include "calib/evaluation.h"
-#include "render/leg_projection.h"
+#include "scenes/leg_projection.h"
 #include "scenes/errors.h"
+#include "scenes/parallel.h"
 #include "scenes/pose_plan.h"
 #include "scenes/random.h"
 
@@ -35,8 +33,15 @@ Vec3 DirectionFromAngles(double psi, double theta) {
 
 }  // namespace
 
+const char* ToString(AngleReading r) { return r == AngleReading::kRadians ? "rad" : "deg"; }
+
+std::optional<AngleReading> ParseAngleReading(const std::string& name) {
+  for (AngleReading r : {AngleReading::kDegrees, AngleReading::kRadians})
+    if (name == ToString(r)) return r;
+  return std::nullopt;
+}
+
 std::string SimulationOptions::Validate() const {
-  if (reading != "deg" && reading != "rad") return fmt::format("reading: expected deg or rad, got '{}'", reading);
   if (trials < 1 || trials > 100000) return fmt::format("trials: expected 1..100000, got {}", trials);
   if (shots < 1 || shots > 1000) return fmt::format("shots: expected 1..1000, got {}", shots);
   if (!(encoder_noise_m >= 0.0)) return fmt::format("encoder noise: expected >= 0 m, got {}", encoder_noise_m);
@@ -66,11 +71,11 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     r.a_priori = PerturbPlatform(truth, TrialSeed(seed, kPerturbStream, trial), o.a_priori);
     r.initial = ParametersFromPlatform(*r.a_priori);
     const std::vector<Iso3> poses = ResolvePosePlan(truth, scene.pose_plan, TrialSeed(seed, kPoseStream, trial));
-    const double angle_unit = o.reading == "deg" ? std::numbers::pi / 180.0 : 1.0;
+    const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
     const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
     Rng axis_rng(TrialSeed(seed, kAxisNoiseStream, trial), 0);
     Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
-    r.observations.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", o.reading);
+    r.observations.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", ToString(o.reading));
     for (size_t c = 0; c < scene.cameras.size(); ++c) {
       const Camera& cam = scene.cameras[c];
       const Iso3 T_camera_base = cam.T_camera_base();
@@ -142,64 +147,38 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
                              const std::function<void(int, int)>& progress) {
   if (const std::string e = o.Validate(); !e.empty()) throw InputError("simulation options: " + e);
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::optional<TrialResult>> results(static_cast<size_t>(o.trials));
-  std::mutex mu;
-  int next = 0, done = 0, reported = 0;
-  std::condition_variable cv;
-  auto worker = [&] {
-    for (;;) {
-      int t;
-      {
-        std::lock_guard<std::mutex> lock(mu);
-        if (next >= o.trials) return;
-        t = next++;
-      }
-      TrialResult tr = RunTrial(scene, seed, t, o);
-      {
-        std::lock_guard<std::mutex> lock(mu);
-        results[static_cast<size_t>(t)] = std::move(tr);
-        ++done;
-      }
-      cv.notify_all();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < std::min(o.threads, o.trials); ++i) pool.emplace_back(worker);
+  std::vector<TrialResult> results(static_cast<size_t>(o.trials));
   ReadingSummary s;
   s.reading = o.reading;
   std::array<std::vector<double>, kNumParameters> gains;
   std::array<double, kNumParameters> abs_err{};
-  // Consume in trial order as results arrive (progress and callbacks on this thread).
-  while (reported < o.trials) {
-    std::unique_lock<std::mutex> lock(mu);
-    cv.wait(lock, [&] { return results[static_cast<size_t>(reported)].has_value(); });
-    TrialResult tr = std::move(*results[static_cast<size_t>(reported)]);
-    results[static_cast<size_t>(reported)].reset();
-    const int finished = done;
-    lock.unlock();
-    if (tr.ok) {
-      ++s.trials_ok;
-      for (int i = 0; i < kNumParameters; ++i) {
-        gains[static_cast<size_t>(i)].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
-        abs_err[static_cast<size_t>(i)] += std::abs(tr.identified[i] - tr.ground_truth[i]);
-      }
-      if (tr.accuracy_ok) {
-        s.position_error_before_m += tr.position_error_before_m;
-        s.position_error_after_m += tr.position_error_after_m;
-        s.orientation_error_before_rad += tr.orientation_error_before_rad;
-        s.orientation_error_after_rad += tr.orientation_error_after_rad;
-      } else {
-        ++s.accuracy_failed;
-      }
-    } else {
-      ++s.trials_failed;
-      if (s.failures.size() < 5) s.failures.push_back(fmt::format("trial {}: {}", tr.trial, tr.error));
-    }
-    if (on_trial) on_trial(tr);
-    ++reported;
-    if (progress) progress(std::max(finished, reported), o.trials);
-  }
-  for (std::thread& t : pool) t.join();
+  // Trials run in parallel; they are consumed in trial order (progress and callbacks on this thread).
+  ParallelForOrdered(
+      results.size(), o.threads, [&](size_t t) { results[t] = RunTrial(scene, seed, static_cast<int>(t), o); },
+      [&](size_t t) {
+        TrialResult tr = std::move(results[t]);
+        results[t] = TrialResult{};
+        if (tr.ok) {
+          ++s.trials_ok;
+          for (int i = 0; i < kNumParameters; ++i) {
+            gains[static_cast<size_t>(i)].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
+            abs_err[static_cast<size_t>(i)] += std::abs(tr.identified[i] - tr.ground_truth[i]);
+          }
+          if (tr.accuracy_ok) {
+            s.position_error_before_m += tr.position_error_before_m;
+            s.position_error_after_m += tr.position_error_after_m;
+            s.orientation_error_before_rad += tr.orientation_error_before_rad;
+            s.orientation_error_after_rad += tr.orientation_error_after_rad;
+          } else {
+            ++s.accuracy_failed;
+          }
+        } else {
+          ++s.trials_failed;
+          if (s.failures.size() < 5) s.failures.push_back(fmt::format("trial {}: {}", tr.trial, tr.error));
+        }
+        if (on_trial) on_trial(tr);
+        if (progress) progress(static_cast<int>(t) + 1, o.trials);
+      });
   if (s.trials_ok > 0) {
     const double n = s.trials_ok;
     for (size_t i = 0; i < static_cast<size_t>(kNumParameters); ++i) {

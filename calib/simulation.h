@@ -35,8 +35,13 @@ struct AxisNoise {
   double x_msvd_m = 0.05e-3, y_msvd_m = 0.70e-3, z_msvd_m = 0.26e-3;
 };
 
+// The unit Table 1's angles are read in.
+enum class AngleReading { kDegrees, kRadians };
+const char* ToString(AngleReading r);                                // "deg", "rad"
+std::optional<AngleReading> ParseAngleReading(const std::string& name);  // nothing for another word
+
 struct SimulationOptions {
-  std::string reading = "deg";      // "deg" | "rad": unit of Table 1's angles
+  AngleReading reading = AngleReading::kDegrees;
   AxisNoise noise;
   int trials = 100;
   int shots = 3;
@@ -66,7 +71,7 @@ struct ParameterStats {
 };
 
 struct ReadingSummary {
-  std::string reading;
+  AngleReading reading = AngleReading::kDegrees;
   int trials_ok = 0, trials_failed = 0;
   int accuracy_failed = 0;                 // trials whose identified model FK could not solve (eq. 13-14 not counted)
   std::array<ParameterStats, kNumParameters> parameters{};

@@ -6,8 +6,11 @@
 
 #include <fmt/format.h>
 
+#include "calib/calibration_report.h"
+#include "calib/measurements.h"
+#include "calib/paper_calibration.h"
+#include "io/json_file.h"
 #include "pipeline/log.h"
-#include "render/image_io.h"
 #include "scenes/default_scene.h"
 #include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
@@ -26,9 +29,9 @@ struct CalibrateArgs {
 void RunCalibrate(const CalibrateArgs& a) {
   const Scene scene = a.scene_file.empty() ? DefaultScene() : LoadSceneFile(a.scene_file);
   CalibrationOptions o;
-  o.method = a.method;
+  o.method = *ParseCalibrationMethod(a.method);  // the option checks the word
   o.axis_point = ParseAxisPoint(a.axis_point);
-  o.solver.loss = a.loss;
+  o.solver.loss = *ParseRobustLoss(a.loss);
   o.solver.loss_scale_m = a.loss_scale_um * 1e-6;
   o.solver.max_iterations = a.max_iterations;
   o.joint_centre.outlier_threshold = a.outlier_threshold;
@@ -36,7 +39,7 @@ void RunCalibrate(const CalibrateArgs& a) {
   LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
           scene.name, a.method, a.axis_point);
   const CalibrationSummary s =
-      CalibrateMeasurements(LoadMeasurements(a.observations, scene, o.axis_point), a.observations, scene, o);
+      Calibrate(LoadMeasurements(a.observations, scene, o.axis_point), scene.platform, o, a.observations);
   if (a.full_report)
     std::fprintf(stderr, "%s", s.FullReport().c_str());
   else
@@ -45,28 +48,13 @@ void RunCalibrate(const CalibrateArgs& a) {
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
   for (const PlacementReport& p : s.placements)
     for (const JointCentreFit& f : p.joints)
-      if (f.verdict == "clearance" || f.verdict == "possible clearance" || !f.outlier_poses.empty())
+      if (f.verdict == ClearanceVerdict::kClearance || f.verdict == ClearanceVerdict::kPossibleClearance || !f.outlier_poses.empty())
         std::printf("  placement %d, joint A%d: %s (distance RMS %.1f um, noise predicts %.1f um)%s\n", p.placement, f.leg,
-                    f.verdict.c_str(), f.rms_m * 1e6, f.expected_rms_m * 1e6,
+                    ToString(f.verdict), f.rms_m * 1e6, f.expected_rms_m * 1e6,
                     f.outlier_poses.empty() ? "" : fmt::format(", {} outlier poses left out", f.outlier_poses.size()).c_str());
 }
 
 }  // namespace
-
-std::vector<PlacementMeasurements> LoadMeasurements(const std::string& file, const Scene& scene, AxisPoint axis_point) {
-  const ObservationSet set = LoadObservations(file);
-  CheckObservationsAgainstScene(set, scene, file);
-  return GroupByPose(set, axis_point, file);
-}
-
-CalibrationSummary CalibrateMeasurements(const std::vector<PlacementMeasurements>& measurements, const std::string& file,
-                                         const Scene& scene, const CalibrationOptions& o) {
-  try {
-    return Calibrate(measurements, scene.platform, o);
-  } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());  // too little data for the identifiability conditions
-  }
-}
 
 void AddCalibrateCommand(CLI::App& app) {
   auto a = std::make_shared<CalibrateArgs>();

@@ -6,17 +6,23 @@
 
 #include <CLI/CLI.hpp>
 
-#include "pipeline/log.h"
+#include "pipeline/calibrate_command.h"
+#include "pipeline/compare_command.h"
 #include "pipeline/detect_command.h"
-#include "pipeline/evaluate_detector.h"
-#include "pipeline/render_command.h"
+#include "pipeline/import_command.h"
+#include "pipeline/log.h"
 #include "pipeline/scene_command.h"
 #include "pipeline/simulate_command.h"
-#include "pipeline/calibrate_command.h"
-#include "pipeline/run_command.h"
-#include "pipeline/compare_command.h"
 #include "scenes/errors.h"
+#if SGCAL_HAVE_RENDER
+#include "pipeline/evaluate_detector_command.h"
+#include "pipeline/render_command.h"
+#include "pipeline/run_command.h"
+#endif
 
+#ifndef SGCAL_HAVE_RENDER
+#define SGCAL_HAVE_RENDER 1
+#endif
 #ifndef SGCAL_VERSION
 #define SGCAL_VERSION "0.0.0"
 #endif
@@ -37,11 +43,18 @@ int RunCli(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "Only errors on stderr");
   app.parse_complete_callback([&] { SetLogLevel(quiet ? LogLevel::kQuiet : verbose ? LogLevel::kDebug : LogLevel::kInfo); });
   AddSceneCommand(app);
+#if SGCAL_HAVE_RENDER
   AddRenderCommand(app);
+#endif
+  AddImportCommand(app);
   AddDetectCommand(app);
+#if SGCAL_HAVE_RENDER
   AddEvaluateDetectorCommand(app);
+#endif
   AddCalibrateCommand(app);
+#if SGCAL_HAVE_RENDER
   AddRunCommand(app);
+#endif
   AddCompareCommand(app);
   AddSimulateCommand(app);
 

@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/evaluation.h"
-#include "pipeline/calibration_report.h"
-#include "render/image_io.h"
+#include "calib/calibration_report.h"
+#include "io/json_file.h"
 #include "scenes/errors.h"
 #include "scenes/random.h"
 #include "scenes/scene_yaml.h"

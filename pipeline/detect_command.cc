@@ -4,8 +4,10 @@
 #include <memory>
 #include <string>
 
-#include "pipeline/detect.h"
+#include "io/dataset_file.h"
 #include "pipeline/log.h"
+#include "scenes/scene_yaml.h"
+#include "vision/detect_dataset.h"
 
 namespace sgcal {
 namespace {
@@ -17,11 +19,15 @@ struct DetectArgs {
 };
 
 void RunDetect(const DetectArgs& a) {
-  DetectorOptions o;
-  o.kind = ParseDetectorKind(a.detector);
-  o.model_free = a.model_free;
+  DetectDatasetOptions o;
+  o.detector.kind = ParseDetectorKind(a.detector);
+  o.detector.model_free = a.model_free;
+  o.overlay_dir = a.overlay;
+  o.threads = a.threads;
+  const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
+  const Scene scene = LoadSceneFile(a.scene.empty() ? dataset.Path(dataset.scene) : a.scene);
   LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
-  const DetectSummary s = DetectDataset(a.dataset, a.scene, o, a.out, a.overlay, FrameProgress("detected"), a.threads);
+  const DetectSummary s = DetectDataset(dataset, scene, o, a.out, FrameProgress("detected"));
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }
 

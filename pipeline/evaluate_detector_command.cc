@@ -6,7 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "pipeline/evaluate_detector.h"
+#include "pipeline/evaluate_detector_command.h"
+#include "pipeline/detector_evaluation.h"
 #include "pipeline/log.h"
 #include "scenes/errors.h"
 

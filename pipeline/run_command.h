@@ -10,33 +10,14 @@
 //   a_priori.yaml      the scene with the a priori platform (what detect and calibrate used)
 //   observations.json  (sgcal detect), calibration.json (sgcal calibrate)
 //   report.json        conventions.md's report, figure5.png the paper's Figure 5
-// `--expect BASELINE.json` compares the figures with an earlier report.
+// `--expect BASELINE.json` compares the figures with an earlier report
+// (pipeline/baseline.h). The work itself is RunExperiment (pipeline/run_experiment.h).
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 namespace sgcal {
 
 void AddRunCommand(CLI::App& app);
-
-struct ExpectOptions {
-  double relative_tolerance = 0.10;   // a figure may be this much worse ...
-  double absolute_tolerance_m = 1e-6;     // ... plus this (lengths)
-  double absolute_tolerance_rad = 1e-6;   // ... plus this (angles)
-};
-
-// Figures of `report` worse than in `baseline` beyond the tolerances, one line
-// each (empty when none). Lower is better for errors; `legs_ok` may not drop.
-// InputError (naming `baseline_file` and the field) when the baseline is not a
-// usable sgcal-report.
-std::vector<std::string> CompareWithBaseline(const nlohmann::json& report, const nlohmann::json& baseline,
-                                             const std::string& baseline_file, const ExpectOptions& options);
-
-// Reads and checks a baseline report (InputError on failure).
-nlohmann::json LoadBaseline(const std::string& path);
 
 }  // namespace sgcal

@@ -4,17 +4,12 @@ add_library(sgcal_render
   gl_api.cc
   gl_context.cc
   ground_truth.cc
-  image_io.cc
-  leg_projection.cc
   renderer.cc
   scene_mesh.cc
   sensor_model.cc
   shaders.cc)
 sgcal_target_defaults(sgcal_render)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
-# Debian 12's OpenImageIO CMake package refers to files it does not ship: use pkg-config.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
-target_link_libraries(sgcal_render PUBLIC sgcal_scenes nlohmann_json::nlohmann_json opencv_core
-                      PRIVATE ${CMAKE_DL_LIBS} opencv_core opencv_imgproc opencv_calib3d PkgConfig::OIIO Threads::Threads)
+target_link_libraries(sgcal_render PUBLIC sgcal_scenes sgcal_io nlohmann_json::nlohmann_json opencv_core
+                      PRIVATE ${CMAKE_DL_LIBS} opencv_core opencv_imgproc opencv_calib3d Threads::Threads)

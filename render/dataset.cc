@@ -12,7 +12,9 @@
 
 #include "render/distortion.h"
 #include "render/ground_truth.h"
-#include "render/image_io.h"
+#include "io/dataset_file.h"
+#include "io/image_io.h"
+#include "io/json_file.h"
 #include "render/sensor_model.h"
 #include "scenes/errors.h"
 #include "scenes/kinematics.h"
@@ -112,7 +114,9 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   DatasetSummary summary;
   summary.renderer = renderer.context().renderer();
   const int total = static_cast<int>(scene.cameras.size() * poses.size()) * options.shots;
-  nlohmann::json frames = nlohmann::json::array();
+  DatasetManifest manifest;
+  manifest.seed = scene.seed;
+  manifest.scene = "scene.yaml";
   std::deque<std::future<void>> pending;  // sensor model + encoding, overlapped with rendering
   auto drain = [&](size_t keep) {
     while (pending.size() > keep) {
@@ -151,8 +155,14 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
         summary.legs_total += 6;
         const std::string image_rel = fmt::format("images/{}/p{:03d}_s{}{}", cam.name, k, shot, ext);
         const std::string truth_rel = fmt::format("truth/{}.json", truth.id);
-        nlohmann::json entry = {{"id", truth.id}, {"image", image_rel}, {"truth", truth_rel}, {"camera", cam.name},
-                                {"camera_placement", c}, {"pose_index", k}, {"shot_index", shot}};
+        DatasetEntry entry;
+        entry.id = truth.id;
+        entry.image = image_rel;
+        entry.frame = truth_rel;
+        entry.camera = cam.name;
+        entry.camera_placement = static_cast<int>(c);
+        entry.pose_index = static_cast<int>(k);
+        entry.shot_index = shot;
         const int bits = flat || !sensor ? 16 : StoredBits(scene.sensor);
         nlohmann::json truth_json = TruthToJson(truth);
         truth_json["image"] = {{"path", image_rel}, {"bits", bits}, {"shading", ToString(options.render.shading)},
@@ -173,11 +183,11 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
         const std::string mask_rel = fmt::format("masks/{}/p{:03d}.png", cam.name, k);
         const std::string exr_rel = fmt::format("exr/{}/p{:03d}.exr", cam.name, k);
         if (shot == 0) {
-          if (options.render.depth) entry["depth"] = depth_rel;
-          if (options.render.masks) entry["mask"] = mask_rel;
-          if (options.exr) entry["exr"] = exr_rel;
+          if (options.render.depth) entry.depth = depth_rel;
+          if (options.render.masks) entry.mask = mask_rel;
+          if (options.exr) entry.exr = exr_rel;
         }
-        frames.push_back(entry);
+        manifest.frames.push_back(entry);
         const std::uint64_t frame_key = (static_cast<std::uint64_t>(c) << 40) ^ (static_cast<std::uint64_t>(k) << 20) ^
                                         static_cast<std::uint64_t>(shot);
         const fs::path root = staging.path;
@@ -218,9 +228,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   }
   drain(0);
   WriteTextFileAtomic((staging.path / "scene.yaml").string(), SceneToYaml(scene));
-  const nlohmann::json manifest = {{"format", "sgcal-dataset"}, {"version", 1}, {"seed", scene.seed},
-                                   {"scene", "scene.yaml"},     {"frames", frames}};
-  WriteTextFileAtomic((staging.path / "manifest.json").string(), manifest.dump(2) + "\n");
+  WriteTextFileAtomic((staging.path / "manifest.json").string(), DatasetManifestJson(manifest).dump(2) + "\n");
 
   // Swap the complete dataset in.
   const fs::path old = parent / fmt::format(".{}.sgcal-old-{}", out.filename().string(), getpid());

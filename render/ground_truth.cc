@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "io/dataset_file.h"
+#include "io/json_file.h"
 #include "render/scene_mesh.h"
 #include "scenes/kinematics.h"
 
@@ -145,24 +147,6 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
   return truth;
 }
 
-nlohmann::json MatrixToJson(const Eigen::Matrix4d& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({M(r, 0), M(r, 1), M(r, 2), M(r, 3)});
-  return rows;
-}
-
-nlohmann::json CameraToJson(const Camera& camera) {
-  const Eigen::Matrix3d K = camera.intrinsics.K();
-  nlohmann::json k = nlohmann::json::array();
-  for (int r = 0; r < 3; ++r) k.push_back({K(r, 0), K(r, 1), K(r, 2)});
-  const auto& d = camera.intrinsics.distortion;
-  return {{"name", camera.name},
-          {"K", k},
-          {"distortion", {d[0], d[1], d[2], d[3], d[4]}},
-          {"width", camera.intrinsics.width},
-          {"height", camera.intrinsics.height}};
-}
-
 nlohmann::json TruthToJson(const FrameTruth& t) {
   nlohmann::json legs = nlohmann::json::array();
   for (const LegTruth& l : t.legs) {
@@ -195,20 +179,20 @@ nlohmann::json TruthToJson(const FrameTruth& t) {
     }
     legs.push_back(leg);
   }
-  std::vector<double> q(t.encoder_readings_m.begin(), t.encoder_readings_m.end());
-  std::vector<double> L(t.leg_lengths_m.begin(), t.leg_lengths_m.end());
-  return {{"format", "sgcal-truth"},
-          {"version", 1},
-          {"id", t.id},
-          {"camera", CameraToJson(t.camera)},
-          {"camera_placement", t.camera_placement},
-          {"pose_index", t.pose_index},
-          {"shot_index", t.shot_index},
-          {"T_camera_base", MatrixToJson(t.T_camera_base.matrix())},
-          {"T_base_effector", MatrixToJson(t.T_base_effector.matrix())},
-          {"encoder_readings", q},
-          {"leg_lengths", L},
-          {"legs", legs}};
+  FrameInfo info;
+  info.id = t.id;
+  info.camera_name = t.camera.name;
+  info.intrinsics = t.camera.intrinsics;
+  info.camera_placement = t.camera_placement;
+  info.pose_index = t.pose_index;
+  info.shot_index = t.shot_index;
+  info.encoder_readings_m = t.encoder_readings_m;
+  nlohmann::json j = FrameInfoJson(info, "sgcal-truth");
+  j["T_camera_base"] = ToJson(Eigen::Matrix4d(t.T_camera_base.matrix()));
+  j["T_base_effector"] = ToJson(Eigen::Matrix4d(t.T_base_effector.matrix()));
+  j["leg_lengths"] = std::vector<double>(t.leg_lengths_m.begin(), t.leg_lengths_m.end());
+  j["legs"] = legs;
+  return j;
 }
 
 }  // namespace sgcal

@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "render/leg_projection.h"
+#include "scenes/leg_projection.h"
 #include "scenes/scene.h"
 
 namespace sgcal {
@@ -59,11 +59,8 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
                              const Iso3& T_base_effector, const PerLeg<double>& encoder_readings_m,
                              const VisibilityOptions& options = {});
 
-// The truth JSON of conventions.md (format "sgcal-truth", version 1).
+// The truth JSON of conventions.md (format "sgcal-truth", version 1): the
+// frame fields of io/dataset_file.h (FrameInfoJson) plus the exact geometry.
 nlohmann::json TruthToJson(const FrameTruth& truth);
-
-// Row-major 4x4 as JSON, and K as 3 rows of 3.
-nlohmann::json MatrixToJson(const Eigen::Matrix4d& M);
-nlohmann::json CameraToJson(const Camera& camera);
 
 }  // namespace sgcal

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
+#include "scenes/parallel.h"
 #include "scenes/random.h"
 
 namespace sgcal {
@@ -122,13 +122,9 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
     }
   };
   const int n = std::clamp(threads, 1, 64);
-  if (n == 1) {
-    rows(0, height);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < n; ++t) pool.emplace_back(rows, height * t / n, height * (t + 1) / n);
-    for (auto& th : pool) th.join();
-  }
+  ParallelForOrdered(static_cast<size_t>(n), n, [&](size_t t) {
+    rows(height * static_cast<int>(t) / n, height * static_cast<int>(t + 1) / n);
+  });
   return out;
 }
 

@@ -5,6 +5,8 @@ add_library(sgcal_scenes
   geometry.cc
   identification.cc
   kinematics.cc
+  leg_projection.cc
+  parallel.cc
   perturbation.cc
   platform.cc
   pose_plan.cc
@@ -14,4 +16,5 @@ add_library(sgcal_scenes
   scene_yaml.cc
   yaml_field.cc)
 sgcal_target_defaults(sgcal_scenes)
-target_link_libraries(sgcal_scenes PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(sgcal_scenes PUBLIC Eigen3::Eigen fmt::fmt yaml-cpp PRIVATE Threads::Threads)

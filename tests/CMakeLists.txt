@@ -1,32 +1,37 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(sgcal_tests
-  camera_test.cc
-  cylinder_axis_test.cc
-  detect_test.cc
-  distortion_test.cc
-  evaluate_detector_test.cc
-  evaluation_test.cc
-  geometry_test.cc
-  identification_test.cc
-  kinematics_test.cc
-  line_fit_test.cc
-  leg_detector_test.cc
-  leg_projection_test.cc
-  paper_calibration_test.cc
-  perturbation_test.cc
-  pose_plan_test.cc
-  random_test.cc
-  render_dataset_test.cc
-  render_geometry_test.cc
-  scene_yaml_test.cc
-  sensor_model_test.cc
-  subpixel_edges_test.cc)
-sgcal_target_defaults(sgcal_tests)
-target_link_libraries(sgcal_tests PRIVATE sgcal_pipeline GTest::gtest_main)
-target_compile_definitions(sgcal_tests PRIVATE SGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(sgcal_tests DISCOVERY_TIMEOUT 60)
+# One test program per part, linking only that part (and the parts below it):
+# tests/<part>/*_test.cc. tests/pipeline holds what needs several parts
+# (render then detect, the experiments, import).
+function(sgcal_part_tests part)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${part}_tests ${T_SOURCES})
+  sgcal_target_defaults(${part}_tests)
+  target_link_libraries(${part}_tests PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${part}_tests PRIVATE SGCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${part}_tests TEST_PREFIX "${part}." DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sgcal_part_tests(scenes LIBS sgcal_scenes SOURCES
+  scenes/camera_test.cc scenes/geometry_test.cc scenes/identification_test.cc scenes/kinematics_test.cc
+  scenes/leg_projection_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/pose_plan_test.cc
+  scenes/random_test.cc scenes/scene_yaml_test.cc)
+sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/observations_test.cc)
+sgcal_part_tests(vision LIBS sgcal_vision SOURCES
+  vision/cylinder_axis_test.cc vision/line_fit_test.cc vision/subpixel_edges_test.cc)
+sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc)
+set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
+if(SGCAL_BUILD_RENDER)
+  sgcal_part_tests(render LIBS sgcal_render SOURCES
+    render/distortion_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
+  list(APPEND PIPELINE_TEST_SOURCES pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
+       pipeline/import_test.cc pipeline/leg_detector_test.cc)
+endif()
+sgcal_part_tests(pipeline LIBS sgcal_pipeline SOURCES ${PIPELINE_TEST_SOURCES})
+
+# The layer rule on #include lines (cmake/SgcalLayers.cmake checks the links).
+add_test(NAME layers.includes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 
 # Command-line behaviour: exit codes and messages (tests/cli_test.sh).
 set(SGCAL_BIN $<TARGET_FILE:sgcal>)
@@ -40,16 +45,7 @@ add_test(NAME cli.no_subcommand COMMAND ${CLI_TEST} 2 "subcommand" -- ${SGCAL_BI
 add_test(NAME cli.unknown_option COMMAND ${CLI_TEST} 2 "--frobnicate" -- ${SGCAL_BIN} scene show --frobnicate)
 add_test(NAME cli.validate_missing_file COMMAND ${CLI_TEST} 2 "no-such-file.yaml: cannot open" -- ${SGCAL_BIN} scene validate no-such-file.yaml)
 add_test(NAME cli.validate_directory COMMAND ${CLI_TEST} 2 "not a regular file" -- ${SGCAL_BIN} scene validate ${CMAKE_CURRENT_SOURCE_DIR})
-add_test(NAME cli.render_flat COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q render --shading flat --samples 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat)
-add_test(NAME cli.render_bad_backend COMMAND ${CLI_TEST} 2 "--backend" -- ${SGCAL_BIN} render --backend vulkan --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
-add_test(NAME cli.render_out_not_a_folder COMMAND ${CLI_TEST} 2 "exists and is not a folder" -- ${SGCAL_BIN} render --shading flat --out ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
-add_test(NAME cli.render_out_not_writable COMMAND ${CLI_TEST} 2 "cannot write in /proc" -- ${SGCAL_BIN} render --shading flat --out /proc/sgcal-render-test)
-add_test(NAME cli.render_bad_scene COMMAND ${CLI_TEST} 2 "expected [q_min, q_max] with q_min < q_max" -- ${SGCAL_BIN} render --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/stroke_reversed.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
 add_test(NAME cli.detect_missing_dataset COMMAND ${CLI_TEST} 2 "manifest.json: cannot open" -- ${SGCAL_BIN} detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/no-such-dataset --out ${CMAKE_CURRENT_BINARY_DIR}/obs.json)
-add_test(NAME cli.detect_flat COMMAND ${CLI_TEST} 0 "180/180 legs measured" -- ${SGCAL_BIN} -q detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_obs.json)
-set_tests_properties(cli.detect_flat PROPERTIES DEPENDS cli.render_flat)
-add_test(NAME cli.evaluate_detector_bad_noise COMMAND ${CLI_TEST} 2 "--noise: expected a comma-separated list" -- ${SGCAL_BIN} evaluate-detector --noise 1,x --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
-add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
 file(GLOB BAD_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/*.yaml)
 foreach(bad ${BAD_SCENES})
   get_filename_component(name ${bad} NAME_WE)
@@ -84,28 +80,45 @@ add_test(NAME cli.calibrate_missing_file COMMAND ${CLI_TEST} 2 "no-such.json: ca
          ${SGCAL_BIN} calibrate --observations no-such.json --out ${CMAKE_CURRENT_BINARY_DIR}/bad_calibration.json)
 add_test(NAME cli.simulate_bad_readings COMMAND ${CLI_TEST} 2 "--readings: expected deg or rad, got 'grad'" --
          ${SGCAL_BIN} simulate --readings grad --out ${CMAKE_CURRENT_BINARY_DIR}/sim_bad)
-add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
-         ${SGCAL_BIN} run --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
-         --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
-add_test(NAME cli.run_bad_methods COMMAND ${CLI_TEST} 2 "expected paper and/or ml" --
-         ${SGCAL_BIN} run --methods paper,best --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
 
 # The paper's simulation, saved observations re-identified by `sgcal calibrate` (tests/simulate_roundtrip.sh).
 add_test(NAME cli.simulate_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simulate_roundtrip.sh ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sim_roundtrip)
 
-# The whole pipeline on a small scene against its committed baseline (sgcal run --expect).
-add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within tolerance of the baseline" --
-         ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8
-         --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json
-         --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)
-add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
-set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)
-# Model-free cylinders against the truth: >= 80 % of the legs in view (measured 88 %), all oriented, median < 0.05 px.
-add_test(NAME cli.detect_model_free_accuracy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_free_check.py
-         ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json 0.8)
-set_tests_properties(cli.detect_model_free_accuracy PROPERTIES DEPENDS cli.detect_model_free)
 add_test(NAME cli.compare_bad_result COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-calibration\"" --
          ${SGCAL_BIN} compare --result ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
          --truth ${PROJECT_SOURCE_DIR}/examples/deltalab.yaml)
-add_test(NAME cli.run_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_determinism.sh ${SGCAL_BIN}
-         ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_determinism)
+
+# Commands that render (not built with SGCAL_BUILD_RENDER=OFF).
+if(SGCAL_BUILD_RENDER)
+  add_test(NAME cli.render_flat COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q render --shading flat --samples 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat)
+  add_test(NAME cli.render_bad_backend COMMAND ${CLI_TEST} 2 "--backend" -- ${SGCAL_BIN} render --backend vulkan --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
+  add_test(NAME cli.render_out_not_a_folder COMMAND ${CLI_TEST} 2 "exists and is not a folder" -- ${SGCAL_BIN} render --shading flat --out ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
+  add_test(NAME cli.render_out_not_writable COMMAND ${CLI_TEST} 2 "cannot write in /proc" -- ${SGCAL_BIN} render --shading flat --out /proc/sgcal-render-test)
+  add_test(NAME cli.render_bad_scene COMMAND ${CLI_TEST} 2 "expected [q_min, q_max] with q_min < q_max" -- ${SGCAL_BIN} render --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/stroke_reversed.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_bad)
+  add_test(NAME cli.detect_flat COMMAND ${CLI_TEST} 0 "180/180 legs measured" -- ${SGCAL_BIN} -q detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_obs.json)
+  set_tests_properties(cli.detect_flat PROPERTIES DEPENDS cli.render_flat)
+  add_test(NAME cli.evaluate_detector_bad_noise COMMAND ${CLI_TEST} 2 "--noise: expected a comma-separated list" -- ${SGCAL_BIN} evaluate-detector --noise 1,x --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
+  add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
+  add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
+           ${SGCAL_BIN} run --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
+           --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  add_test(NAME cli.run_bad_methods COMMAND ${CLI_TEST} 2 "expected paper and/or ml" --
+           ${SGCAL_BIN} run --methods paper,best --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  # The whole pipeline on a small scene against its committed baseline (sgcal run --expect).
+  add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within tolerance of the baseline" --
+           ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8
+           --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json
+           --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)
+  add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
+  set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)
+  # Model-free cylinders against the truth: >= 80 % of the legs in view (measured 88 %), all oriented, median < 0.05 px.
+  add_test(NAME cli.detect_model_free_accuracy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_free_check.py
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json 0.8)
+  set_tests_properties(cli.detect_model_free_accuracy PROPERTIES DEPENDS cli.detect_model_free)
+  add_test(NAME cli.run_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_determinism.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_determinism)
+endif()
+
+# The check itself fails on a tree that breaks the rule (vision/ including render/).
+add_test(NAME layers.includes_catches_a_violation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad)
+set_tests_properties(layers.includes_catches_a_violation PROPERTIES WILL_FAIL TRUE)

@@ -1,5 +1,5 @@
-add_library(sgcal_vision cylinder_axis.cc leg_detector.cc line_fit.cc model_free.cc prediction.cc step_fit.cc subpixel_edges.cc)
+add_library(sgcal_vision cylinder_axis.cc leg_detector.cc line_fit.cc model_free.cc prediction.cc step_fit.cc detect_dataset.cc subpixel_edges.cc)
 sgcal_target_defaults(sgcal_vision)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d)
 find_package(Ceres REQUIRED)
-target_link_libraries(sgcal_vision PUBLIC sgcal_render opencv_core PRIVATE opencv_imgproc opencv_calib3d Ceres::ceres)
+target_link_libraries(sgcal_vision PUBLIC sgcal_scenes sgcal_io opencv_core PRIVATE opencv_imgproc opencv_calib3d Ceres::ceres)

@@ -125,14 +125,14 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         points.push_back(e.p_px);
       }
       if (static_cast<int>(points.size()) < o.min_points) {
-        obs.status = "not_found";
+        obs.status = LegStatus::kNotFound;
         ok = false;
         break;
       }
       fit_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + i;
       const auto fit = FitLine(points, fit_options);
       if (!fit || fit->points < o.min_points) {
-        obs.status = "not_found";
+        obs.status = LegStatus::kNotFound;
         ok = false;
         break;
       }
@@ -160,13 +160,13 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const double predicted = width(leg.lines_px[0], leg.lines_px[1], mid);
       const double measured = width(obs.lines[0].line, obs.lines[1].line, mid);
       if (std::abs(measured - predicted) > o.max_width_error_px) {
-        obs.status = "inconsistent_width";
+        obs.status = LegStatus::kInconsistentWidth;
         ok = false;
       }
     }
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);
-      obs.status = obs.axis ? "ok" : "not_found";
+      obs.status = obs.axis ? LegStatus::kOk : LegStatus::kNotFound;
       if (obs.axis) PropagateAxisCovariance(Kt, radius_m, &obs);
     }
     out.push_back(obs);

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "io/observations.h"
 #include "vision/cylinder_axis.h"
 #include "vision/line_fit.h"
 #include "vision/step_fit.h"
@@ -41,7 +42,7 @@ struct DetectorOptions {
   int min_points = 30;
   // A leg whose two fitted outlines are farther apart or closer than the
   // prediction by more than this (px, at the middle of the leg) gets status
-  // "inconsistent_width": one line was fitted to another edge. 0: off.
+  // kInconsistentWidth: one line was fitted to another edge. 0: off.
   double max_width_error_px = 1.0;
   StepFitOptions step;  // kModelStep
   // No a priori model: legs are pairs of long parallel lines (vision/model_free.h), written as
@@ -58,7 +59,7 @@ struct PredictedLeg {
 
 struct LegObservation {
   int index = 0;
-  std::string status = "not_found";  // "ok" or why not
+  LegStatus status = LegStatus::kNotFound;  // kOk or why not
   std::array<LineFit, 2> lines;      // oriented as conventions.md
   std::array<Vec3, 2> h_camera;
   std::optional<CylinderAxis> axis;

@@ -1,6 +1,6 @@
 #include "vision/prediction.h"
 
-#include "render/leg_projection.h"
+#include "scenes/leg_projection.h"
 #include "scenes/errors.h"
 
 namespace sgcal {

@@ -1,0 +1,132 @@
+#include "io/image_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
+
+#include "io/atomic_file.h"
+#include "scenes/errors.h"
+
+namespace sgcal {
+namespace {
+
+namespace fs = std::filesystem;
+namespace oiio = OIIO;
+
+void Write(const std::string& path, const oiio::ImageSpec& spec, const void* data) {
+  const std::string tmp = TemporaryPathBeside(path);
+  auto out = oiio::ImageOutput::create(path);  // the format from the real extension
+  if (!out) throw RunError(fmt::format("{}: no image writer for this extension ({})", path, oiio::geterror()));
+  if (!out->open(tmp, spec) || !out->write_image(spec.format, data) || !out->close()) {
+    const std::string why = out->geterror();
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("{}: cannot write the image ({})", path, why));
+  }
+  CommitTemporary(tmp, path);
+}
+
+void AddMetadata(oiio::ImageSpec& spec, const ImageMetadata& m) {
+  float K[9], T[16];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K[3 * r + c] = static_cast<float>(m.K(r, c));
+  // OpenImageIO matrices are row-vector convention (p' = p M): store the transpose.
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T[4 * r + c] = static_cast<float>(m.T_camera_base(c, r));
+  spec.attribute("sgcal:K", oiio::TypeMatrix33, K);
+  spec.attribute("worldToCamera", oiio::TypeMatrix44, T);
+  if (!m.description.empty()) spec.attribute("ImageDescription", m.description);
+  spec.attribute("Software", "sgcal");
+  // A fixed capture date: OpenImageIO would stamp the current time, and the
+  // same scene and seed must give the same bytes.
+  spec.attribute("DateTime", "2000:01:01 00:00:00");
+}
+
+}  // namespace
+
+void WriteGrayImage(const std::string& path, int width, int height, const std::vector<std::uint16_t>& values, int bits,
+                    const ImageMetadata& metadata) {
+  SGCAL_CHECK(values.size() == static_cast<size_t>(width) * static_cast<size_t>(height), "image size mismatch");
+  if (bits <= 8) {
+    std::vector<std::uint8_t> v8(values.size());
+    for (size_t i = 0; i < values.size(); ++i) v8[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(values[i], 255));
+    oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT8);
+    spec.attribute("oiio:BitsPerSample", bits);
+    spec.attribute("png:compressionLevel", 3);  // zlib level: 3 is ~3x faster than the default 6, ~5 % larger
+    spec.attribute("ImageDescription", metadata.description);
+    spec.attribute("Software", "sgcal");
+    Write(path, spec, v8.data());
+  } else {
+    oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT16);
+    spec.attribute("png:compressionLevel", 3);
+    spec.attribute("ImageDescription", metadata.description);
+    spec.attribute("Software", "sgcal");
+    Write(path, spec, values.data());
+  }
+}
+
+void WriteRgbImage(const std::string& path, int width, int height, const std::uint8_t* rgb) {
+  oiio::ImageSpec spec(width, height, 3, oiio::TypeDesc::UINT8);
+  spec.attribute("png:compressionLevel", 3);
+  spec.attribute("Software", "sgcal");
+  Write(path, spec, rgb);
+}
+
+void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,
+                   const ImageMetadata& metadata) {
+  oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::FLOAT);
+  spec.channelnames = {"Y"};
+  spec.attribute("compression", "zip");
+  AddMetadata(spec, metadata);
+  Write(path, spec, values.data());
+}
+
+GrayImage ReadGrayImage(const std::string& path) {
+  auto in = oiio::ImageInput::open(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  const oiio::ImageSpec& spec = in->spec();
+  GrayImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.bits = spec.format == oiio::TypeDesc::UINT8 ? 8 : 16;
+  const size_t pixels = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
+  const int channels = spec.nchannels >= 3 ? 3 : 1;
+  std::vector<std::uint16_t> raw(pixels * static_cast<size_t>(channels));
+  if (!in->read_image(0, 0, 0, channels, oiio::TypeDesc::UINT16, raw.data()))
+    throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
+  img.values.resize(pixels);
+  // OIIO rescales 8-bit to the 16-bit range: undo it.
+  const double scale = img.bits == 8 ? 1.0 / 257.0 : 1.0;
+  for (size_t i = 0; i < pixels; ++i) {
+    const double y = channels == 1 ? raw[i]
+                                   : 0.299 * raw[3 * i] + 0.587 * raw[3 * i + 1] + 0.114 * raw[3 * i + 2];
+    img.values[i] = static_cast<std::uint16_t>(std::lround(y * scale));
+  }
+  return img;
+}
+
+FloatImage ReadFloatExr(const std::string& path) {
+  auto in = oiio::ImageInput::open(path);
+  if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  const oiio::ImageSpec& spec = in->spec();
+  FloatImage img;
+  img.width = spec.width;
+  img.height = spec.height;
+  img.values.resize(static_cast<size_t>(img.width) * static_cast<size_t>(img.height));
+  if (!in->read_image(0, 0, 0, 1, oiio::TypeDesc::FLOAT, img.values.data()))
+    throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
+  float K[9], T[16];
+  if (!spec.getattribute("sgcal:K", oiio::TypeMatrix33, K) || !spec.getattribute("worldToCamera", oiio::TypeMatrix44, T))
+    throw InputError(fmt::format("{}: field 'sgcal:K' / 'worldToCamera': expected in the EXR header, got none", path));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) img.metadata.K(r, c) = static_cast<double>(K[3 * r + c]);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) img.metadata.T_camera_base(c, r) = static_cast<double>(T[4 * r + c]);
+  return img;
+}
+
+}  // namespace sgcal

@@ -1,0 +1,162 @@
+#include "pipeline/run_experiment.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "calib/calibration_report.h"
+#include "calib/evaluation.h"
+#include "calib/measurements.h"
+#include "io/dataset_file.h"
+#include "io/json_file.h"
+#include "pipeline/log.h"
+#include "scenes/errors.h"
+#include "scenes/perturbation.h"
+#include "scenes/random.h"
+#include "scenes/scene_yaml.h"
+
+namespace sgcal {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr std::uint64_t kAprioriStream = 0x52554e01;
+constexpr std::uint64_t kAccuracyStream = 0x52554e02;
+
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string File(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
+
+// The a priori model: the truth's 30 parameters + uniform noise (seeded by the scene).
+Scene DrawAPriori(const Scene& scene, const RunExperimentOptions& o) {
+  PerturbationOptions perturbation;
+  perturbation.size_m = o.perturbation_m;
+  Scene a_priori = scene;
+  a_priori.platform = PerturbPlatform(scene.platform, CounterHash(scene.seed, kAprioriStream, 0), perturbation);
+  a_priori.name = scene.name + "-a-priori";
+  return a_priori;
+}
+
+// One method's part of the report: parameters, accuracy and the calibration file's content.
+json MethodJson(const IdentificationParameters& gt, const RunMethodResult& m) {
+  json j = {{"method", ToString(m.calibration.method)},
+            {"parameters", ParametersReportJson(gt, m.calibration.initial, m.calibration.identified)},
+            {"accuracy", AccuracyJson(m.before, m.after)},
+            {"calibration", CalibrationResultJson(m.calibration)}};
+  if (m.after.poses == 0) j["accuracy"]["position_error_after_m"] = j["accuracy"]["orientation_error_after_rad"] = nullptr;
+  return j;
+}
+
+}  // namespace
+
+std::string RunExperimentOptions::Validate() const {
+  if (methods.empty()) return "methods: expected at least one";
+  if (shots < 1 || shots > 100) return fmt::format("shots: expected 1..100, got {}", shots);
+  if (samples_per_pixel < 1 || samples_per_pixel > 4096)
+    return fmt::format("samples per pixel: expected 1..4096, got {}", samples_per_pixel);
+  if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
+  if (accuracy_poses < 1 || accuracy_poses > 100000)
+    return fmt::format("accuracy poses: expected 1..100000, got {}", accuracy_poses);
+  PerturbationOptions perturbation;
+  perturbation.size_m = perturbation_m;
+  if (std::string e = perturbation.Validate(); !e.empty()) return "perturbation: " + e;
+  if (!(encoder_noise_m >= 0.0 && encoder_noise_m < 0.01))
+    return fmt::format("encoder noise: expected in [0, 0.01) m, got {}", encoder_noise_m);
+  return "";
+}
+
+std::string RunExperimentResult::BriefReport() const {
+  std::string s;
+  for (const RunMethodResult& m : methods)
+    s += fmt::format("{:<6} dX (eq. 13, mean over {} random poses) {:.4f} -> {} mm, dE (eq. 14) {:.5f} -> {} rad\n",
+                     ToString(m.calibration.method), m.after.poses, m.before.mean_position_error_m * 1e3,
+                     m.after.poses ? fmt::format("{:.4f}", m.after.mean_position_error_m * 1e3) : "(FK failed)",
+                     m.before.mean_orientation_error_rad,
+                     m.after.poses ? fmt::format("{:.5f}", m.after.mean_orientation_error_rad) : "(FK failed)");
+  s += "(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n";
+  s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s, calibrate {:.2f} s, total {:.1f} s\n",
+                   detected.legs_ok, detected.legs, render_s, detect_s, calibrate_s, total_s);
+  return s;
+}
+
+RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& o, const std::string& out_dir) {
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
+  const auto t_start = std::chrono::steady_clock::now();
+  RunExperimentResult r;
+  const Scene a_priori = DrawAPriori(scene, o);
+
+  // 1. Render the truth.
+  DatasetOptions d;
+  d.render.shading = o.shading;
+  d.render.samples_per_pixel = o.samples_per_pixel;
+  d.shots = o.shots;
+  d.threads = o.threads;
+  d.encoder_noise_m = o.encoder_noise_m;
+  auto t0 = std::chrono::steady_clock::now();
+  r.rendered = WriteDataset(scene, d, File(out_dir, "dataset"), FrameProgress("rendered"));
+  r.render_s = Seconds(t0);
+  LogInfo("run: {}", r.rendered.BriefReport());
+
+  // 2. Detect with the a priori model.
+  WriteTextFileAtomic(File(out_dir, "a_priori.yaml"), SceneToYaml(a_priori));
+  DetectDatasetOptions det;
+  det.detector.kind = o.detector;
+  det.threads = o.threads;
+  if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
+  t0 = std::chrono::steady_clock::now();
+  r.detected = DetectDataset(ReadDatasetManifest(File(out_dir, "dataset")), a_priori, det, File(out_dir, "observations.json"),
+                             FrameProgress("detected"));
+  r.detect_s = Seconds(t0);
+  LogInfo("run: {}", r.detected.BriefReport());
+
+  // 3. Calibrate with each method (the first one is the report's), 4. evaluate against the truth.
+  r.ground_truth = ParametersFromPlatform(scene.platform);
+  const auto readings = RandomAccuracyReadings(scene.platform, CounterHash(scene.seed, kAccuracyStream, 0), o.accuracy_poses);
+  r.report = {{"format", "sgcal-report"},
+              {"version", 1},
+              {"scene", scene.name},
+              {"seed", scene.seed},
+              {"detector", ToString(o.detector)},
+              {"axis_point", ToString(o.axis_point)},
+              {"shots", o.shots},
+              {"samples_per_pixel", o.samples_per_pixel},
+              {"perturbation_m", o.perturbation_m},
+              {"encoder_noise_m", o.encoder_noise_m},
+              {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}}};
+  t0 = std::chrono::steady_clock::now();
+  const std::string observations = File(out_dir, "observations.json");
+  const std::vector<PlacementMeasurements> measurements = LoadMeasurements(observations, a_priori, o.axis_point);
+  json per_method = json::object();
+  for (size_t mi = 0; mi < o.methods.size(); ++mi) {
+    CalibrationOptions co;
+    co.method = o.methods[mi];
+    co.axis_point = o.axis_point;
+    RunMethodResult m;
+    m.calibration = Calibrate(measurements, a_priori.platform, co, observations);
+    LogDebug("{}", m.calibration.FullReport());
+    m.before = EvaluateAccuracy(r.ground_truth, m.calibration.initial, scene.platform, readings);
+    m.after = EvaluateAccuracy(r.ground_truth, m.calibration.identified, scene.platform, readings);
+    if (m.after.poses == 0)
+      LogInfo("run: method {}: forward kinematics of the identified model failed on every accuracy pose", ToString(co.method));
+    const json mj = MethodJson(r.ground_truth, m);
+    const std::string method = ToString(co.method);
+    WriteTextFileAtomic(File(out_dir, mi == 0 ? "calibration.json" : "calibration_" + method + ".json"),
+                        mj["calibration"].dump(2) + "\n");
+    if (mi == 0)
+      for (auto it = mj.begin(); it != mj.end(); ++it) r.report[it.key()] = it.value();
+    per_method[method] = mj;
+    r.methods.push_back(std::move(m));
+  }
+  r.calibrate_s = Seconds(t0);
+  r.report["methods"] = per_method;
+  // No timings in the file: the same scene and seed give the same bytes.
+  WriteTextFileAtomic(File(out_dir, "report.json"), r.report.dump(2) + "\n");
+  r.total_s = Seconds(t_start);
+  return r;
+}
+
+}  // namespace sgcal

@@ -1,0 +1,66 @@
+// The run experiment (`sgcal run`): the whole pipeline on synthetic data with
+// exact ground truth.
+//
+// The scene's platform is the ground truth; the a priori model is drawn from
+// it as in the paper (each of the 30 parameters + uniform noise of half-width
+// `perturbation_m`, seeded). Render the pose plan from every placement
+// (`shots` per pose, encoder noise), detect the legs with the a priori model,
+// calibrate with each method, then compare with the truth: gains (eq. 12),
+// dX and dE before and after (eq. 13-14) over random poses. Writes into
+// `out_dir` (a folder the caller owns):
+//   dataset/           the rendered images, truth and manifest (render/dataset.h)
+//   a_priori.yaml      the scene with the a priori platform (what detect and calibrate used)
+//   observations.json  (vision/detect_dataset.h)
+//   calibration.json   the first method's result; calibration_<method>.json the others'
+//   report.json        conventions.md's report (no timings: same seed, same bytes)
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/evaluation.h"
+#include "calib/paper_calibration.h"
+#include "render/dataset.h"
+#include "scenes/scene.h"
+#include "vision/detect_dataset.h"
+
+namespace sgcal {
+
+struct RunExperimentOptions {
+  std::vector<CalibrationMethod> methods = {CalibrationMethod::kMaximumLikelihood, CalibrationMethod::kPaper};
+  DetectorKind detector = DetectorKind::kModelStep;
+  AxisPoint axis_point = AxisPoint::kLs;
+  Shading shading = Shading::kPhotoreal;
+  int shots = 3;
+  int samples_per_pixel = 12;
+  int threads = 2;
+  int accuracy_poses = 10;
+  double perturbation_m = 2e-3;
+  double encoder_noise_m = 3e-6;
+  bool overlays = false;  // Figure 4-style overlays into out_dir/overlays
+  std::string Validate() const;
+};
+
+struct RunMethodResult {
+  CalibrationSummary calibration;
+  AccuracySummary before, after;
+};
+
+struct RunExperimentResult {
+  nlohmann::json report;           // what report.json holds
+  IdentificationParameters ground_truth;
+  std::vector<RunMethodResult> methods;  // in the order asked for
+  DatasetSummary rendered;
+  DetectSummary detected;
+  double render_s = 0.0, detect_s = 0.0, calibrate_s = 0.0, total_s = 0.0;
+  std::string BriefReport() const;  // dX, dE before -> after per method, legs measured, timings
+};
+
+// Runs the experiment on `scene` (its seed drives everything) into out_dir.
+// InputError for bad options, RunError when a step cannot succeed.
+RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& options, const std::string& out_dir);
+
+}  // namespace sgcal

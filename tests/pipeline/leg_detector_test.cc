@@ -1,0 +1,158 @@
+// Leg outlines detected on flat renders, against the analytic truth.
+#include "vision/leg_detector.h"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "render/ground_truth.h"
+#include "render/renderer.h"
+#include "scenes/kinematics.h"
+#include "tests/test_util.h"
+
+namespace sgcal {
+namespace {
+
+struct Stats {
+  int lines = 0, legs = 0;
+  double offset2 = 0, angle2 = 0, worst_offset = 0, axis_angle2 = 0, m_svd2 = 0;
+};
+
+TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
+  const Scene scene = DefaultScene();
+  RenderOptions ro;
+  ro.shading = Shading::kFlat;
+  ro.samples_per_pixel = 64;
+  Renderer renderer(ro);
+  PosePlan plan = scene.pose_plan;
+  plan.count = 3;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, 5);
+  Stats stats[3];
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    const Camera& cam = scene.cameras[c];
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const RenderedImage img = renderer.Render(scene, cam, cam.intrinsics, poses[k]);
+      const cv::Mat image(img.height, img.width, CV_32F, const_cast<float*>(img.value.data()));
+      cv::Mat grey;
+      image.convertTo(grey, CV_32F, 255.0);  // grey levels 0..255
+      const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k],
+                                                 InverseKinematics(scene.platform, poses[k]).encoder_m);
+      std::vector<PredictedLeg> predicted;
+      for (int leg : cam.observed_legs) {
+        const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
+        if (!t.in_view) continue;
+        predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+      }
+      for (int d = 0; d < 3; ++d) {
+        DetectorOptions o;
+        o.kind = d == 0 ? DetectorKind::kPixelLeastSquares : d == 1 ? DetectorKind::kDevernayTls : DetectorKind::kModelStep;
+        for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
+          ASSERT_EQ(obs.status, LegStatus::kOk) << "camera " << c << " pose " << k << " leg " << obs.index;
+          const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
+          for (size_t i = 0; i < 2; ++i) {
+            const auto& l = obs.lines[i].line;
+            const auto& lt = t.image.lines_px[i];
+            EXPECT_GT(l.head<2>().dot(lt.head<2>()), 0.0);  // oriented as the truth
+            const Vec2 mid = 0.5 * (t.image.segments_px[i][0] + t.image.segments_px[i][1]);
+            const double offset = l.x() * mid.x() + l.y() * mid.y() + l.z();
+            const double angle = std::asin(std::clamp(l.x() * lt.y() - l.y() * lt.x(), -1.0, 1.0));
+            Stats& s = stats[d];
+            ++s.lines;
+            s.offset2 += offset * offset;
+            s.angle2 += angle * angle;
+            s.worst_offset = std::max(s.worst_offset, std::abs(offset));
+          }
+          ASSERT_TRUE(obs.axis.has_value());
+          stats[d].axis_angle2 += std::pow(std::acos(std::clamp(obs.axis->u_camera.dot(t.u_camera), -1.0, 1.0)), 2);
+          const Vec3 closest = t.A_camera - t.A_camera.dot(t.u_camera) * t.u_camera;
+          stats[d].m_svd2 += (obs.axis->M_svd - closest).squaredNorm();
+          ++stats[d].legs;
+        }
+      }
+    }
+  }
+  for (int d = 0; d < 3; ++d) {
+    const Stats& s = stats[d];
+    std::printf("[ figures  ] %s on flat renders: %d lines, offset RMS %.4f px (worst %.4f), angle RMS %.2e rad; "
+                "%d axes: direction RMS %.2e rad, M_svd RMS %.3f mm\n",
+                d == 0 ? "baseline" : d == 1 ? "devernay" : "model", s.lines, std::sqrt(s.offset2 / s.lines), s.worst_offset,
+                std::sqrt(s.angle2 / s.lines), s.legs, std::sqrt(s.axis_angle2 / s.legs),
+                1e3 * std::sqrt(s.m_svd2 / s.legs));
+  }
+  EXPECT_GE(stats[1].lines, 60);
+  // Issue target: every fully visible outline within 0.01 px of the analytic line (the
+  // renderer itself is exact to 0.002 px on a line's mean at 64 samples/px).
+  EXPECT_LT(stats[1].worst_offset, 0.01);
+  // The blurred-step refinement does not reach that target on flat renders (worst 0.0169 px
+  // measured with its two-sided shading ramps, which photoreal legs need: an erf profile is not
+  // the box-filtered ramp of a flat render); this guards what it does reach.
+  EXPECT_LT(stats[2].worst_offset, 0.02);
+  EXPECT_LT(std::sqrt(stats[1].angle2 / stats[1].lines), 2e-5);
+  // Sub-pixel edges must beat pixel edges clearly on the same images.
+  EXPECT_LT(std::sqrt(stats[1].offset2 / stats[1].lines), 0.5 * std::sqrt(stats[0].offset2 / stats[0].lines));
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// The propagated axis covariance against the scatter of repeated noisy shots.
+TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
+  const Scene scene = DefaultScene();
+  RenderOptions ro;
+  ro.shading = Shading::kFlat;
+  ro.samples_per_pixel = 16;
+  Renderer renderer(ro);
+  const Camera& cam = scene.cameras[0];
+  const Iso3& home = scene.platform.T_base_effector_home();
+  const RenderedImage img = renderer.Render(scene, cam, cam.intrinsics, home);
+  const FrameTruth truth = ComputeFrameTruth(scene, 0, 0, 0, home, InverseKinematics(scene.platform, home).encoder_m);
+  std::vector<PredictedLeg> predicted;
+  for (int leg : cam.observed_legs) {
+    const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
+    predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+  }
+  const int shots = 24;
+  std::map<int, std::vector<double>> z_ls, u_x;
+  std::map<int, double> predicted_z, predicted_u;
+  Rng rng(9, 0);
+  for (int s = 0; s < shots; ++s) {
+    cv::Mat grey(img.height, img.width, CV_32F);
+    for (int i = 0; i < img.width * img.height; ++i)
+      grey.at<float>(i / img.width, i % img.width) =
+          static_cast<float>(40.0 + 160.0 * static_cast<double>(img.value[static_cast<size_t>(i)]) + 3.0 * rng.Normal());
+    for (const LegObservation& o : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, {})) {
+      ASSERT_EQ(o.status, LegStatus::kOk);
+      ASSERT_TRUE(o.axis->M_ls.has_value());
+      z_ls[o.index].push_back(o.axis->M_ls->z());
+      u_x[o.index].push_back(o.axis->u_camera.x());
+      predicted_z[o.index] += std::sqrt(o.m_ls_covariance(2, 2)) / shots;
+      predicted_u[o.index] += std::sqrt(o.u_m_svd_covariance(0, 0)) / shots;
+    }
+  }
+  auto stdev = [](const std::vector<double>& v) {
+    double m = 0, s2 = 0;
+    for (double x : v) m += x;
+    m /= static_cast<double>(v.size());
+    for (double x : v) s2 += (x - m) * (x - m);
+    return std::sqrt(s2 / static_cast<double>(v.size() - 1));
+  };
+  for (const auto& [leg, v] : z_ls) {
+    const double rz = stdev(v) / predicted_z[leg], ru = stdev(u_x[leg]) / predicted_u[leg];
+    std::printf("[ figures  ] leg %d: observed / predicted std of z_MLS %.2f, of u_x %.2f\n", leg, rz, ru);
+    // Edge points share the smoothing kernel, so the scatter-based prediction is optimistic
+    // by the square root of their correlation length (2 to 4 points: 1.4 to 2); 24 shots know
+    // a standard deviation to 15 %. Measured: 1.1 to 1.9.
+    EXPECT_GT(rz, 0.85);
+    EXPECT_LT(rz, 2.3);
+    EXPECT_GT(ru, 0.85);
+    EXPECT_LT(ru, 2.3);
+  }
+}
+
+}  // namespace
+}  // namespace sgcal
