@@ -108,39 +108,22 @@ Pose6 ToPose6(const Iso3& T) {
   return p;
 }
 
-// Best proper rigid motion with dst ~ R src + t.
-Iso3 Kabsch(const std::vector<Vec3>& src, const std::vector<Vec3>& dst) {
-  Vec3 cs = Vec3::Zero(), cd = Vec3::Zero();
-  for (size_t i = 0; i < src.size(); ++i) cs += src[i], cd += dst[i];
-  cs /= static_cast<double>(src.size());
-  cd /= static_cast<double>(src.size());
-  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-  for (size_t i = 0; i < src.size(); ++i) H += (src[i] - cs) * (dst[i] - cd).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
-  Iso3 T = Iso3::Identity();
-  T.linear() = svd.matrixV() * D * svd.matrixU().transpose();
-  T.translation() = cd - T.linear() * cs;
-  return T;
-}
-
-
-}  // namespace
-
-BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
-                                                  const Platform& a_priori, const BundleAdjustmentOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (std::string e = o.Validate(); !e.empty()) throw InputError("ml options: " + e);
-  const double R = a_priori.leg().radius_m;
-  const IdentificationParameters initial = ParametersFromPlatform(a_priori);
-  PlateParameters base = PlateParametersFromJoints(initial.A_in_base_id());
-  PlateParameters eff = PlateParametersFromJoints(initial.B_in_effector_id());
+// The unknowns of the ml problem besides the 30 parameters' plates and
+// offsets, and the mean readings per pose they explain.
+struct MlState {
+  double R = 0.0;                          // leg radius
+  PlateParameters base{}, eff{};
   std::array<double, 6> q0{};
-  for (size_t j = 0; j < 6; ++j) q0[j] = initial.q0_m()[j];
-  const PerLeg<Vec3> A_id = initial.A_in_base_id();
+  std::vector<Pose6> cameras;              // T_camera_base per placement
+  std::map<int, Pose6> effectors;          // T_base_effector per pose index
+  std::map<int, PerLeg<double>> mean_q;    // mean encoder readings per pose index
+  double bias = 0.0;                       // outline bias (rad), constant unless estimated
+};
 
-  // Camera poses from plane-based joint centres registered onto the a priori base.
+// Camera poses from plane-based joint centres (h1.A = +R, h2.A = -R over the
+// poses) registered onto the a priori base.
+std::vector<Pose6> InitialCameraPoses(const std::vector<PlacementMeasurements>& measurements, const PerLeg<Vec3>& A_id,
+                                      double R) {
   std::vector<Pose6> cameras(measurements.size());
   for (size_t c = 0; c < measurements.size(); ++c) {
     const PlacementMeasurements& pm = measurements[c];
@@ -172,10 +155,14 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
       throw InputError(fmt::format("method ml: placement {} ({}) sees {} legs over enough poses; at least 3 are needed "
                                    "to place the camera",
                                    pm.placement, pm.camera, src.size()));
-    cameras[c] = ToPose6(Kabsch(src, dst));
+    cameras[c] = ToPose6(BestRigidMotion(src, dst));
   }
+  return cameras;
+}
 
-  // Effector poses, one per platform pose, from the mean readings by FK of the a priori model.
+// Effector poses, one per platform pose, from the mean readings by FK of the a priori model.
+void InitialEffectorPoses(const std::vector<PlacementMeasurements>& measurements, const IdentificationParameters& initial,
+                          const Platform& a_priori, MlState* st) {
   std::map<int, std::pair<PerLeg<double>, int>> readings;
   for (const PlacementMeasurements& pm : measurements)
     for (const PoseMeasurement& p : pm.poses) {
@@ -187,47 +174,143 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   ForwardKinematicsOptions fk;
   fk.check_stroke = false;
   fk.check_joint_limits = false;
-  std::map<int, Pose6> effectors;
-  std::map<int, PerLeg<double>> mean_q;
   for (auto& [k, qn] : readings) {
     PerLeg<double> q = qn.first;
     for (double& v : q) v /= qn.second;
-    mean_q[k] = q;
+    st->mean_q[k] = q;
     Iso3 T = model.T_base_effector_home();
     ForwardKinematics(model, q, model.T_base_effector_home(), fk, &T);
-    effectors[k] = ToPose6(T);
+    st->effectors[k] = ToPose6(T);
   }
+}
+
+// Both outline planes of every leg observation (each through the base and
+// the effector joint centre, eq. 5) and every pose's six leg lengths.
+void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const BundleAdjustmentOptions& o,
+                  double sigma_plane, MlState& st, ceres::Problem& problem, BundleAdjustmentSummary* s) {
+  s->plane_residuals = s->length_residuals = 0;
+  for (size_t c = 0; c < measurements.size(); ++c)
+    for (const PoseMeasurement& p : measurements[c].poses)
+      for (int j = 1; j <= 6; ++j)
+        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+          for (int i = 0; i < 2; ++i) {
+            const double eps_R = i == 0 ? st.R : -st.R;
+            problem.AddResidualBlock(
+                PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
+                MakeLoss(o.loss, o.loss_scale), st.base.data(), st.cameras[c].data(), &st.bias);
+            problem.AddResidualBlock(
+                PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
+                MakeLoss(o.loss, o.loss_scale), st.eff.data(), st.cameras[c].data(), st.effectors[p.pose_index].data(),
+                &st.bias);
+            s->plane_residuals += 2;
+          }
+        }
+  for (auto& [k, q] : st.mean_q)
+    for (int j = 1; j <= 6; ++j) {
+      problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / o.encoder_sigma_m),
+                               MakeLoss(o.loss, o.loss_scale), st.base.data(), st.eff.data(), st.q0.data(),
+                               st.effectors[k].data());
+      ++s->length_residuals;
+    }
+  if (!o.estimate_outline_bias && problem.HasParameterBlock(&st.bias)) problem.SetParameterBlockConstant(&st.bias);
+}
+
+// Unweighted residual RMS per kind into s, and the robust (MAD) spread of the
+// plane residuals, which sets the next pass's weights so that a few bad
+// outlines do not.
+double MeasureResiduals(const std::vector<PlacementMeasurements>& measurements, MlState& st, BundleAdjustmentSummary* s) {
+  double ss_plane = 0.0, ss_len = 0.0;
+  std::vector<double> abs_plane;
+  for (size_t c = 0; c < measurements.size(); ++c)
+    for (const PoseMeasurement& p : measurements[c].poses)
+      for (int j = 1; j <= 6; ++j)
+        if (const auto& m = p.legs[static_cast<size_t>(j - 1)])
+          for (int i = 0; i < 2; ++i) {
+            const double eps_R = i == 0 ? st.R : -st.R;
+            double r1, r2;
+            PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(st.base.data(), st.cameras[c].data(),
+                                                                              &st.bias, &r1);
+            PlaneOnEffectorJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(
+                st.eff.data(), st.cameras[c].data(), st.effectors[p.pose_index].data(), &st.bias, &r2);
+            ss_plane += r1 * r1 + r2 * r2;
+            abs_plane.push_back(std::abs(r1));
+            abs_plane.push_back(std::abs(r2));
+          }
+  for (auto& [k, q] : st.mean_q)
+    for (int j = 1; j <= 6; ++j) {
+      double r;
+      LegLengthResidual(j, q[static_cast<size_t>(j - 1)], 1.0)(st.base.data(), st.eff.data(), st.q0.data(),
+                                                               st.effectors[k].data(), &r);
+      ss_len += r * r;
+    }
+  s->plane_rms_m = std::sqrt(ss_plane / std::max(1, s->plane_residuals));
+  s->length_rms_m = std::sqrt(ss_len / std::max(1, s->length_residuals));
+  std::nth_element(abs_plane.begin(), abs_plane.begin() + static_cast<long>(abs_plane.size() / 2), abs_plane.end());
+  const double mad_sigma = abs_plane.empty() ? s->plane_rms_m : 1.4826 * abs_plane[abs_plane.size() / 2];
+  s->plane_mad_sigma_m = mad_sigma;
+  return mad_sigma;
+}
+
+// Rank, condition and predicted standard deviations of the 30 parameters:
+// (J^T J)^-1 of the normalised residuals, computed here with Eigen
+// (ceres::Covariance's dense SVD mixes Eigen builds with ours under
+// AddressSanitizer).
+void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustmentOptions& o, BundleAdjustmentSummary* s) {
+  StepSummary& step = s->solve;
+  std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.q0.data()};
+  for (Pose6& c : st.cameras) blocks.push_back(c.data());
+  for (auto& [k, e] : st.effectors) blocks.push_back(e.data());
+  if (o.estimate_outline_bias) blocks.push_back(&st.bias);
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  eo.apply_loss_function = false;
+  ceres::CRSMatrix crs;
+  double cost = 0.0;
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) return;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int row = 0; row < crs.num_rows; ++row)
+    for (int k = crs.rows[static_cast<size_t>(row)]; k < crs.rows[static_cast<size_t>(row) + 1]; ++k)
+      J(row, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
+  const Eigen::MatrixXd H = J.transpose() * J;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  const double tol = ev.maxCoeff() * 1e-14;
+  int rank = 0;
+  for (int i = 0; i < ev.size(); ++i)
+    if (ev(i) > tol) ++rank;
+  step.rank = rank == ev.size() ? 30 : 30 - (static_cast<int>(ev.size()) - rank);
+  step.condition = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : std::numeric_limits<double>::infinity();
+  if (rank != ev.size()) return;
+  const Eigen::MatrixXd V = eig.eigenvectors();
+  const Eigen::MatrixXd Hinv = V * ev.cwiseInverse().asDiagonal() * V.transpose();
+  for (int i = 0; i < 30; ++i) s->std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, Hinv(i, i)));
+  for (double v : s->std_m) step.std_m.push_back(v);
+}
+
+}  // namespace
+
+BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
+                                                  const Platform& a_priori, const BundleAdjustmentOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("ml options: " + e);
+  const IdentificationParameters initial = ParametersFromPlatform(a_priori);
+  MlState st;
+  st.R = a_priori.leg().radius_m;
+  st.base = PlateParametersFromJoints(initial.A_in_base_id());
+  st.eff = PlateParametersFromJoints(initial.B_in_effector_id());
+  for (size_t j = 0; j < 6; ++j) st.q0[j] = initial.q0_m()[j];
+  st.cameras = InitialCameraPoses(measurements, initial.A_in_base_id(), st.R);
+  InitialEffectorPoses(measurements, initial, a_priori, &st);
 
   BundleAdjustmentSummary s;
   s.placements = static_cast<int>(measurements.size());
-  s.poses = static_cast<int>(effectors.size());
+  s.poses = static_cast<int>(st.effectors.size());
+  // Three passes: the plane sigma of the first is a guess, the next two use the MAD of the residuals.
   double sigma_plane = 20e-6;
-  double bias = 0.0;
   ceres::Solver::Summary cs;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
-    s.plane_residuals = s.length_residuals = 0;
-    for (size_t c = 0; c < measurements.size(); ++c)
-      for (const PoseMeasurement& p : measurements[c].poses)
-        for (int j = 1; j <= 6; ++j)
-          if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
-            for (int i = 0; i < 2; ++i) {
-              const double eps_R = i == 0 ? R : -R;
-              problem.AddResidualBlock(PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                                       MakeLoss(o.loss, o.loss_scale), base.data(), cameras[c].data(), &bias);
-              problem.AddResidualBlock(
-                  PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane), MakeLoss(o.loss, o.loss_scale),
-                  eff.data(), cameras[c].data(), effectors[p.pose_index].data(), &bias);
-              s.plane_residuals += 2;
-            }
-          }
-    for (auto& [k, q] : mean_q)
-      for (int j = 1; j <= 6; ++j) {
-        problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / o.encoder_sigma_m),
-                                 MakeLoss(o.loss, o.loss_scale), base.data(), eff.data(), q0.data(), effectors[k].data());
-        ++s.length_residuals;
-      }
-    if (!o.estimate_outline_bias && problem.HasParameterBlock(&bias)) problem.SetParameterBlockConstant(&bias);
+    AddResiduals(measurements, o, sigma_plane, st, problem, &s);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.max_num_iterations = o.max_iterations;
@@ -237,92 +320,31 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     so.num_threads = 1;
     so.logging_type = ceres::SILENT;
     ceres::Solve(so, &problem, &cs);
-    // Unweighted residual RMS per kind, then the plane sigma for the second pass.
-    double ss_plane = 0.0, ss_len = 0.0;
-    std::vector<double> abs_plane;
-    for (size_t c = 0; c < measurements.size(); ++c)
-      for (const PoseMeasurement& p : measurements[c].poses)
-        for (int j = 1; j <= 6; ++j)
-          if (const auto& m = p.legs[static_cast<size_t>(j - 1)])
-            for (int i = 0; i < 2; ++i) {
-              const double eps_R = i == 0 ? R : -R;
-              double r1, r2;
-              PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(base.data(), cameras[c].data(), &bias, &r1);
-              PlaneOnEffectorJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(eff.data(), cameras[c].data(),
-                                                                                    effectors[p.pose_index].data(), &bias, &r2);
-              ss_plane += r1 * r1 + r2 * r2;
-              abs_plane.push_back(std::abs(r1));
-              abs_plane.push_back(std::abs(r2));
-            }
-    for (auto& [k, q] : mean_q)
-      for (int j = 1; j <= 6; ++j) {
-        double r;
-        LegLengthResidual(j, q[static_cast<size_t>(j - 1)], 1.0)(base.data(), eff.data(), q0.data(), effectors[k].data(), &r);
-        ss_len += r * r;
-      }
-    s.plane_rms_m = std::sqrt(ss_plane / std::max(1, s.plane_residuals));
-    s.length_rms_m = std::sqrt(ss_len / std::max(1, s.length_residuals));
     s.sigma_plane_m = sigma_plane;
-    // Robust spread (MAD) for the weights, so that a few bad outlines do not set them.
-    std::nth_element(abs_plane.begin(), abs_plane.begin() + static_cast<long>(abs_plane.size() / 2), abs_plane.end());
-    const double mad_sigma = abs_plane.empty() ? s.plane_rms_m : 1.4826 * abs_plane[abs_plane.size() / 2];
-    s.plane_mad_sigma_m = mad_sigma;
-    if (pass == 0) sigma_plane = std::max(mad_sigma, 1e-9);
-    if (pass == 1) sigma_plane = std::max(mad_sigma, 1e-9);
+    const double mad_sigma = MeasureResiduals(measurements, st, &s);
+    if (pass < 2) sigma_plane = std::max(mad_sigma, 1e-9);
     if (pass == 2) {
-      StepSummary& st = s.solve;
-      st.name = "ml (outline planes + leg lengths)";
-      st.parameters = 30;
-      st.residuals = s.plane_residuals + s.length_residuals;
-      st.initial_cost = cs.initial_cost;
-      st.final_cost = cs.final_cost;
-      st.iterations = static_cast<int>(cs.iterations.size()) - 1;
-      st.converged = cs.termination_type == ceres::CONVERGENCE;
-      st.termination = ceres::TerminationTypeToString(cs.termination_type);
-      st.rms_m = s.plane_rms_m;
-      // Predicted standard deviations of the 30 parameters: (J^T J)^-1 of the
-      // normalised residuals, computed here with Eigen (ceres::Covariance's
-      // dense SVD mixes Eigen builds with ours under AddressSanitizer).
-      std::vector<double*> blocks = {base.data(), eff.data(), q0.data()};
-      for (Pose6& c : cameras) blocks.push_back(c.data());
-      for (auto& [k, e] : effectors) blocks.push_back(e.data());
-      if (o.estimate_outline_bias) blocks.push_back(&bias);
-      ceres::Problem::EvaluateOptions eo;
-      eo.parameter_blocks = blocks;
-      eo.apply_loss_function = false;
-      ceres::CRSMatrix crs;
-      double cost = 0.0;
-      if (problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
-        Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-        for (int row = 0; row < crs.num_rows; ++row)
-          for (int k = crs.rows[static_cast<size_t>(row)]; k < crs.rows[static_cast<size_t>(row) + 1]; ++k)
-            J(row, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
-        const Eigen::MatrixXd H = J.transpose() * J;
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
-        const Eigen::VectorXd ev = eig.eigenvalues();
-        const double tol = ev.maxCoeff() * 1e-14;
-        int rank = 0;
-        for (int i = 0; i < ev.size(); ++i)
-          if (ev(i) > tol) ++rank;
-        st.rank = rank == ev.size() ? 30 : 30 - (static_cast<int>(ev.size()) - rank);
-        st.condition = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : std::numeric_limits<double>::infinity();
-        if (rank == ev.size()) {
-          const Eigen::MatrixXd V = eig.eigenvectors();
-          const Eigen::MatrixXd Hinv = V * ev.cwiseInverse().asDiagonal() * V.transpose();
-          for (int i = 0; i < 30; ++i) s.std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, Hinv(i, i)));
-          for (double v : s.std_m) st.std_m.push_back(v);
-        }
-      }
+      StepSummary& step = s.solve;
+      step.name = "ml (outline planes + leg lengths)";
+      step.parameters = 30;
+      step.residuals = s.plane_residuals + s.length_residuals;
+      step.initial_cost = cs.initial_cost;
+      step.final_cost = cs.final_cost;
+      step.iterations = static_cast<int>(cs.iterations.size()) - 1;
+      step.converged = cs.termination_type == ceres::CONVERGENCE;
+      step.termination = ceres::TerminationTypeToString(cs.termination_type);
+      step.rms_m = s.plane_rms_m;
+      FillPredictedStd(problem, st, o, &s);
     }
   }
   if (cs.termination_type == ceres::FAILURE || !std::isfinite(cs.final_cost))
     throw RunError(fmt::format("method ml: the solve failed: {}", cs.message));
   for (int i = 0; i < 12; ++i) {
-    s.identified[i] = base[static_cast<size_t>(i)];
-    s.identified[12 + i] = eff[static_cast<size_t>(i)];
+    s.identified[i] = st.base[static_cast<size_t>(i)];
+    s.identified[12 + i] = st.eff[static_cast<size_t>(i)];
   }
-  for (int j = 0; j < 6; ++j) s.identified[24 + j] = q0[static_cast<size_t>(j)];
-  s.outline_bias_rad = bias;
+  for (int j = 0; j < 6; ++j) s.identified[24 + j] = st.q0[static_cast<size_t>(j)];
+  s.outline_bias_rad = st.bias;
   s.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

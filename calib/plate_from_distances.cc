@@ -264,21 +264,14 @@ double ProperRigidFitRms(const PerLeg<Vec3>& plate, const std::vector<JointView>
   int n_views = 0;
   for (const JointView& view : views) {
     if (view.size() < 3) continue;
-    Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
+    std::vector<Vec3> src, dst;
     for (const auto& [j, P] : view) {
-      ca += plate[static_cast<size_t>(j - 1)];
-      cb += P;
+      src.push_back(plate[static_cast<size_t>(j - 1)]);
+      dst.push_back(P);
     }
-    ca /= static_cast<double>(view.size());
-    cb /= static_cast<double>(view.size());
-    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
-    for (const auto& [j, P] : view) H += (plate[static_cast<size_t>(j - 1)] - ca) * (P - cb).transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
-    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    const Iso3 T = BestRigidMotion(src, dst);
     double ss = 0.0;
-    for (const auto& [j, P] : view) ss += (R * (plate[static_cast<size_t>(j - 1)] - ca) + cb - P).squaredNorm();
+    for (size_t i = 0; i < src.size(); ++i) ss += (T * src[i] - dst[i]).squaredNorm();
     total += std::sqrt(ss / static_cast<double>(view.size()));
     ++n_views;
   }

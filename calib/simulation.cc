@@ -62,6 +62,79 @@ const std::array<double, kNumParameters>& PaperTable2Gains() {
   return g;
 }
 
+namespace {
+
+// One leg observation as Table 1's noise makes it: the true axis (A on it,
+// direction u, camera frame) with noise on psi, theta (u), x, z (M_LS) and
+// x, y, z (M_SVD), covariances to match, and outlines consistent with the
+// noisy axis (for complete files).
+LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, const Camera& cam, double radius_m, double s_psi,
+                             double s_theta, const SimulationOptions& o, Rng& axis_rng) {
+  LegAxisObservation ob;
+  ob.leg = leg;
+  const double psi = std::atan2(u.y(), u.x()), theta = std::asin(std::clamp(u.z(), -1.0, 1.0));
+  const double dpsi = s_psi * axis_rng.Normal(), dtheta = s_theta * axis_rng.Normal();
+  ob.u_camera = DirectionFromAngles(psi + dpsi, theta + dtheta);
+  const Vec3 a = std::cos(theta) * Vec3(-std::sin(psi), std::cos(psi), 0.0);
+  const Vec3 b(-std::sin(theta) * std::cos(psi), -std::sin(theta) * std::sin(psi), std::cos(theta));
+  ob.u_covariance = s_psi * s_psi * a * a.transpose() + s_theta * s_theta * b * b.transpose();
+  const Vec3 M_svd = A - A.dot(u) * u;
+  ob.M_svd = M_svd + Vec3(o.noise.x_msvd_m * axis_rng.Normal(), o.noise.y_msvd_m * axis_rng.Normal(),
+                          o.noise.z_msvd_m * axis_rng.Normal());
+  ob.M_svd_covariance = Vec3(o.noise.x_msvd_m, o.noise.y_msvd_m, o.noise.z_msvd_m).cwiseAbs2().asDiagonal();
+  const double nx = axis_rng.Normal(), nz = axis_rng.Normal();
+  if (std::abs(u.y()) > 1e-9) {
+    const Vec3 M_ls = A - (A.y() / u.y()) * u;
+    ob.M_ls = Vec3(M_ls.x() + o.noise.x_mls_m * nx, 0.0, M_ls.z() + o.noise.z_mls_m * nz);
+    ob.M_ls_covariance = Vec3(o.noise.x_mls_m, 0.0, o.noise.z_mls_m).cwiseAbs2().asDiagonal();
+  }
+  // Outlines consistent with the noisy axis (u, chosen M), for complete files.
+  if (const auto img = ProjectLeg(cam.intrinsics, ob.M(o.calibration.axis_point), ob.u_camera,
+                                  radius_m, -0.01, 0.01)) {
+    ob.h_camera = {img->h_camera[0], img->h_camera[1]};
+    ob.lines_px = {img->lines_px[0], img->lines_px[1]};
+  }
+  return ob;
+}
+
+// Every placement, pose and shot of the trial: encoder readings with uniform
+// noise, each observed leg through NoisyAxis.
+ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& o,
+                                  Rng& axis_rng, Rng& enc_rng) {
+  const Platform& truth = scene.platform;
+  const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
+  const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
+  ObservationSet set;
+  set.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", ToString(o.reading));
+  for (size_t c = 0; c < scene.cameras.size(); ++c) {
+    const Camera& cam = scene.cameras[c];
+    const Iso3 T_camera_base = cam.T_camera_base();
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const LegState legs = InverseKinematics(truth, poses[k]);
+      for (int shot = 0; shot < o.shots; ++shot) {
+        FrameObservation f;
+        f.id = fmt::format("{}_p{:03d}_s{}", cam.name, k, shot);
+        f.camera = cam.name;
+        f.camera_placement = static_cast<int>(c);
+        f.pose_index = static_cast<int>(k);
+        f.shot_index = shot;
+        for (size_t j = 0; j < 6; ++j)
+          f.encoder_readings_m[j] = legs.encoder_m[j] + enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m);
+        for (int leg : cam.observed_legs) {
+          const size_t j = static_cast<size_t>(leg - 1);
+          f.legs.push_back(NoisyAxis(leg, T_camera_base * truth.A_in_base(leg - 1),
+                                     T_camera_base.linear() * legs.u_in_base[j], cam, truth.leg().radius_m, s_psi,
+                                     s_theta, o, axis_rng));
+        }
+        set.frames.push_back(std::move(f));
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace
+
 TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const SimulationOptions& o) {
   TrialResult r;
   r.trial = trial;
@@ -71,58 +144,9 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     r.a_priori = PerturbPlatform(truth, TrialSeed(seed, kPerturbStream, trial), o.a_priori);
     r.initial = ParametersFromPlatform(*r.a_priori);
     const std::vector<Iso3> poses = ResolvePosePlan(truth, scene.pose_plan, TrialSeed(seed, kPoseStream, trial));
-    const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
-    const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
     Rng axis_rng(TrialSeed(seed, kAxisNoiseStream, trial), 0);
     Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
-    r.observations.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", ToString(o.reading));
-    for (size_t c = 0; c < scene.cameras.size(); ++c) {
-      const Camera& cam = scene.cameras[c];
-      const Iso3 T_camera_base = cam.T_camera_base();
-      for (size_t k = 0; k < poses.size(); ++k) {
-        const LegState legs = InverseKinematics(truth, poses[k]);
-        for (int shot = 0; shot < o.shots; ++shot) {
-          FrameObservation f;
-          f.id = fmt::format("{}_p{:03d}_s{}", cam.name, k, shot);
-          f.camera = cam.name;
-          f.camera_placement = static_cast<int>(c);
-          f.pose_index = static_cast<int>(k);
-          f.shot_index = shot;
-          for (size_t j = 0; j < 6; ++j) f.encoder_readings_m[j] = legs.encoder_m[j] + enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m);
-          for (int leg : cam.observed_legs) {
-            const size_t j = static_cast<size_t>(leg - 1);
-            const Vec3 A = T_camera_base * truth.A_in_base(leg - 1);
-            const Vec3 u = T_camera_base.linear() * legs.u_in_base[j];
-            LegAxisObservation ob;
-            ob.leg = leg;
-            const double psi = std::atan2(u.y(), u.x()), theta = std::asin(std::clamp(u.z(), -1.0, 1.0));
-            const double dpsi = s_psi * axis_rng.Normal(), dtheta = s_theta * axis_rng.Normal();
-            ob.u_camera = DirectionFromAngles(psi + dpsi, theta + dtheta);
-            const Vec3 a = std::cos(theta) * Vec3(-std::sin(psi), std::cos(psi), 0.0);
-            const Vec3 b(-std::sin(theta) * std::cos(psi), -std::sin(theta) * std::sin(psi), std::cos(theta));
-            ob.u_covariance = s_psi * s_psi * a * a.transpose() + s_theta * s_theta * b * b.transpose();
-            const Vec3 M_svd = A - A.dot(u) * u;
-            ob.M_svd = M_svd + Vec3(o.noise.x_msvd_m * axis_rng.Normal(), o.noise.y_msvd_m * axis_rng.Normal(),
-                                    o.noise.z_msvd_m * axis_rng.Normal());
-            ob.M_svd_covariance = Vec3(o.noise.x_msvd_m, o.noise.y_msvd_m, o.noise.z_msvd_m).cwiseAbs2().asDiagonal();
-            const double nx = axis_rng.Normal(), nz = axis_rng.Normal();
-            if (std::abs(u.y()) > 1e-9) {
-              const Vec3 M_ls = A - (A.y() / u.y()) * u;
-              ob.M_ls = Vec3(M_ls.x() + o.noise.x_mls_m * nx, 0.0, M_ls.z() + o.noise.z_mls_m * nz);
-              ob.M_ls_covariance = Vec3(o.noise.x_mls_m, 0.0, o.noise.z_mls_m).cwiseAbs2().asDiagonal();
-            }
-            // Outlines consistent with the noisy axis (u, chosen M), for complete files.
-            if (const auto img = ProjectLeg(cam.intrinsics, ob.M(o.calibration.axis_point), ob.u_camera,
-                                            truth.leg().radius_m, -0.01, 0.01)) {
-              ob.h_camera = {img->h_camera[0], img->h_camera[1]};
-              ob.lines_px = {img->lines_px[0], img->lines_px[1]};
-            }
-            f.legs.push_back(std::move(ob));
-          }
-          r.observations.frames.push_back(std::move(f));
-        }
-      }
-    }
+    r.observations = InjectObservations(scene, poses, o, axis_rng, enc_rng);
     const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");
     r.calibration = Calibrate(grouped, *r.a_priori, o.calibration);
     r.identified = r.calibration.identified;

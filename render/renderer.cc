@@ -199,14 +199,69 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
 
 Renderer::~Renderer() = default;  // the context owns every GL object and frees them with it
 
+// What one Render() call draws with: the frame's camera, meshes, lights and materials.
+struct Renderer::Frame {
+  Frame(const Scene& s, const Camera& c, const PinholeIntrinsics& intrinsics) : scene(s), camera(c), k(intrinsics) {}
+  const Scene& scene;
+  const Camera& camera;
+  const PinholeIntrinsics& k;
+  int W = 0, H = 0;
+  Iso3 T_camera_base;
+  PlatformMesh mesh;
+  Material materials[kNumMaterialSlots];
+  Vec3 env = Vec3::Zero();
+  float background = 0.0f;
+  bool flat = false;
+  int mode = 0;                              // shading program: 0 flat, 1 photoreal (2: depth and masks)
+  std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
+  Eigen::Matrix4f light_vp[kMaxLights];      // their shadow-map view-projections
+};
+
 RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const PinholeIntrinsics& k,
                                const Iso3& T_base_effector) {
   const GlFunctions& gl = context_->gl();
-  const int W = k.width, H = k.height;
   const int max_size = context_->max_framebuffer_size();
-  if (W > max_size || H > max_size)
+  if (k.width > max_size || k.height > max_size)
     throw InputError(fmt::format("camera '{}': resolution {}x{} beyond what the {} backend supports ({} px)", camera.name,
-                                 W, H, ToString(context_->backend()), max_size));
+                                 k.width, k.height, ToString(context_->backend()), max_size));
+  PrepareTargets(k.width, k.height);
+  Frame f(scene, camera, k);
+  f.W = k.width;
+  f.H = k.height;
+  f.T_camera_base = camera.T_camera_base();
+  f.mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, options_.mesh);
+  Gl& g = *gl_;
+  gl.BindVertexArray(g.vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(f.mesh.vertices.size() * sizeof(MeshVertex)),
+                f.mesh.vertices.data(), GL_STREAM_DRAW);
+
+  // Materials in slot order; parts the scene leaves out get a neutral grey.
+  for (int i = 0; i < kNumMaterialSlots; ++i) {
+    const auto it = scene.materials.find(MaterialParts()[static_cast<size_t>(i)]);
+    if (it != scene.materials.end()) f.materials[i] = it->second;
+  }
+  f.flat = options_.shading == Shading::kFlat;
+  f.mode = f.flat ? 0 : 1;
+  for (const Light& l : scene.lights)
+    if (l.type == Light::Type::kEnvironment) f.env += l.intensity * l.color_rgb;
+  const Vec3 rgb_to_y(0.2126, 0.7152, 0.0722);
+  f.background = f.flat ? kFlatValues[kBackground]
+                        : static_cast<float>(f.materials[kBackground].base_color_rgb.cwiseProduct(f.env).dot(rgb_to_y));
+  for (const Light& l : scene.lights)
+    if (l.type != Light::Type::kEnvironment && f.lights.size() < kMaxLights) f.lights.push_back(&l);
+  if (!f.flat && !f.lights.empty()) DrawShadowMaps(f, T_base_effector);
+  SetSharedUniforms(f);
+  AccumulatePasses(f);
+  RenderedImage out = ReadBack(f);
+  const GLenum error = gl.GetError();
+  if (error != GL_NO_ERROR) throw RunError(fmt::format("renderer: OpenGL error 0x{:x}", error));
+  return out;
+}
+
+// Render targets of the image size, made again only when it changes.
+void Renderer::PrepareTargets(int W, int H) {
+  const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   if (g.width != W || g.height != H) {
     if (g.pass_fbo) {
@@ -244,108 +299,90 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     g.width = W;
     g.height = H;
   }
+}
 
-  const Iso3 T_camera_base = camera.T_camera_base();
-  const PlatformMesh mesh = BuildPlatformMesh(scene.platform, T_base_effector, T_camera_base, options_.mesh);
-  gl.BindVertexArray(g.vao);
-  gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(MeshVertex)), mesh.vertices.data(),
-                GL_STREAM_DRAW);
-
-  // Materials in slot order; parts the scene leaves out get a neutral grey.
-  Material materials[kNumMaterialSlots];
-  for (int i = 0; i < kNumMaterialSlots; ++i) {
-    const auto it = scene.materials.find(MaterialParts()[static_cast<size_t>(i)]);
-    if (it != scene.materials.end()) materials[i] = it->second;
+// Shadow maps, one per point or area light, from the light towards the
+// platform; the legs are meshed coarsely for them (shadows need no exact edge).
+void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const Scene& scene = f.scene;
+  MeshOptions coarse = options_.mesh;
+  coarse.analytic_legs = false;
+  coarse.body_segments = coarse.rod_segments = 48;
+  const PlatformMesh shadow_mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, coarse);
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_mesh.vertices.size() * sizeof(MeshVertex)),
+                shadow_mesh.vertices.data(), GL_STREAM_DRAW);
+  gl.BindVertexArray(g.shadow_vao);
+  gl.UseProgram(g.shadow);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.Disable(GL_BLEND);
+  gl.Enable(GL_POLYGON_OFFSET_FILL);
+  gl.PolygonOffset(2.0f, 4.0f);
+  const Vec3 target(0.0, 0.0, 0.5 * scene.platform.T_base_effector_home().translation().z());
+  for (size_t i = 0; i < f.lights.size(); ++i) {
+    const Vec3& eye = f.lights[i]->position_in_base;
+    const auto T_base_light =
+        LookAt(eye, target, std::abs((target - eye).normalized().z()) > 0.99 ? Vec3::UnitX() : Vec3::UnitZ());
+    SGCAL_CHECK(T_base_light.has_value(), "light at the platform centre");
+    const double d = (target - eye).norm();
+    const double half = std::asin(std::min(0.95, 0.7 / d));
+    const int S = options_.shadow_map_size;
+    const double focal = 0.5 * S / std::tan(half);
+    f.light_vp[i] =
+        ProjectionFromK(focal, focal, 0.5 * (S - 1), 0.5 * (S - 1), S, S) * T_base_light->inverse().matrix().cast<float>();
+    gl.BindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[i]);
+    gl.Viewport(0, 0, S, S);
+    gl.Clear(GL_DEPTH_BUFFER_BIT);
+    SetMatrix(gl, g.shadow, "u_light_vp", f.light_vp[i]);
+    gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(shadow_mesh.vertices.size()));
   }
-  const bool flat = options_.shading == Shading::kFlat;
-  Vec3 env = Vec3::Zero();
-  for (const Light& l : scene.lights)
-    if (l.type == Light::Type::kEnvironment) env += l.intensity * l.color_rgb;
-  const Vec3 rgb_to_y(0.2126, 0.7152, 0.0722);
-  const float background = flat ? kFlatValues[kBackground]
-                                : static_cast<float>(materials[kBackground].base_color_rgb.cwiseProduct(env).dot(rgb_to_y));
+  gl.Disable(GL_POLYGON_OFFSET_FILL);
+}
 
-  // Shadow maps, one per point or area light, from the light towards the
-  // platform; the legs are meshed coarsely for them (shadows need no exact edge).
-  std::vector<const Light*> lights;
-  for (const Light& l : scene.lights)
-    if (l.type != Light::Type::kEnvironment && lights.size() < kMaxLights) lights.push_back(&l);
-  Eigen::Matrix4f light_vp[kMaxLights];
-  if (!flat && !lights.empty()) {
-    MeshOptions coarse = options_.mesh;
-    coarse.analytic_legs = false;
-    coarse.body_segments = coarse.rod_segments = 48;
-    const PlatformMesh shadow_mesh = BuildPlatformMesh(scene.platform, T_base_effector, T_camera_base, coarse);
-    gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
-    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_mesh.vertices.size() * sizeof(MeshVertex)),
-                  shadow_mesh.vertices.data(), GL_STREAM_DRAW);
-    gl.BindVertexArray(g.shadow_vao);
-    gl.UseProgram(g.shadow);
-    gl.Enable(GL_DEPTH_TEST);
-    gl.DepthFunc(GL_LESS);
-    gl.Disable(GL_BLEND);
-    gl.Enable(GL_POLYGON_OFFSET_FILL);
-    gl.PolygonOffset(2.0f, 4.0f);
-    const Vec3 target(0.0, 0.0, 0.5 * scene.platform.T_base_effector_home().translation().z());
-    for (size_t i = 0; i < lights.size(); ++i) {
-      const Vec3& eye = lights[i]->position_in_base;
-      const auto T_base_light =
-          LookAt(eye, target, std::abs((target - eye).normalized().z()) > 0.99 ? Vec3::UnitX() : Vec3::UnitZ());
-      SGCAL_CHECK(T_base_light.has_value(), "light at the platform centre");
-      const double d = (target - eye).norm();
-      const double half = std::asin(std::min(0.95, 0.7 / d));
-      const int S = options_.shadow_map_size;
-      const double f = 0.5 * S / std::tan(half);
-      light_vp[i] = ProjectionFromK(f, f, 0.5 * (S - 1), 0.5 * (S - 1), S, S) * T_base_light->inverse().matrix().cast<float>();
-      gl.BindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[i]);
-      gl.Viewport(0, 0, S, S);
-      gl.Clear(GL_DEPTH_BUFFER_BIT);
-      SetMatrix(gl, g.shadow, "u_light_vp", light_vp[i]);
-      gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(shadow_mesh.vertices.size()));
-    }
-    gl.Disable(GL_POLYGON_OFFSET_FILL);
-  }
-
-  // Uniforms shared by the mesh and cylinder programs.
-  const Eigen::Matrix3f R_base_camera = camera.T_base_camera.linear().cast<float>();
-  const int mode = flat ? 0 : 1;
-  for (const GLuint program : {g.mesh[mode], g.cylinder[mode], g.mesh[2], g.cylinder[2]}) {
+// Uniforms shared by the mesh and cylinder programs: materials, lights, camera.
+void Renderer::SetSharedUniforms(const Frame& f) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const Eigen::Matrix3f R_base_camera = f.camera.T_base_camera.linear().cast<float>();
+    for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.mesh[2], g.cylinder[2]}) {
     gl.UseProgram(program);
     gl.Uniform1fv(gl.GetUniformLocation(program, "u_flat_value"), kNumMaterialSlots, kFlatValues);
     float base_color[3 * kNumMaterialSlots], metallic[kNumMaterialSlots], roughness[kNumMaterialSlots];
     GLint texture[kNumMaterialSlots];
     for (int i = 0; i < kNumMaterialSlots; ++i) {
-      for (int c = 0; c < 3; ++c) base_color[3 * i + c] = static_cast<float>(materials[i].base_color_rgb[c]);
-      metallic[i] = static_cast<float>(materials[i].metallic);
-      roughness[i] = static_cast<float>(materials[i].roughness);
-      const std::string& t = materials[i].texture;
+      for (int c = 0; c < 3; ++c) base_color[3 * i + c] = static_cast<float>(f.materials[i].base_color_rgb[c]);
+      metallic[i] = static_cast<float>(f.materials[i].metallic);
+      roughness[i] = static_cast<float>(f.materials[i].roughness);
+      const std::string& t = f.materials[i].texture;
       texture[i] = t == "brushed" ? 1 : t == "checker" ? 2 : t == "noise" ? 3 : 0;
     }
     gl.Uniform3fv(gl.GetUniformLocation(program, "u_base_color"), kNumMaterialSlots, base_color);
     gl.Uniform1fv(gl.GetUniformLocation(program, "u_metallic"), kNumMaterialSlots, metallic);
     gl.Uniform1fv(gl.GetUniformLocation(program, "u_roughness"), kNumMaterialSlots, roughness);
     gl.Uniform1iv(gl.GetUniformLocation(program, "u_texture"), kNumMaterialSlots, texture);
-    gl.Uniform1i(gl.GetUniformLocation(program, "u_num_lights"), flat ? 0 : static_cast<GLint>(lights.size()));
-    gl.Uniform3f(gl.GetUniformLocation(program, "u_env_radiance"), static_cast<float>(env.x()), static_cast<float>(env.y()),
-                 static_cast<float>(env.z()));
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_num_lights"), f.flat ? 0 : static_cast<GLint>(f.lights.size()));
+    gl.Uniform3f(gl.GetUniformLocation(program, "u_env_radiance"), static_cast<float>(f.env.x()), static_cast<float>(f.env.y()),
+                 static_cast<float>(f.env.z()));
     gl.UniformMatrix3fv(gl.GetUniformLocation(program, "u_R_base_camera"), 1, GL_FALSE, R_base_camera.data());
-    const Vec3 t_base_camera = camera.T_base_camera.translation();
+    const Vec3 t_base_camera = f.camera.T_base_camera.translation();
     gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
-    gl.Uniform1f(gl.GetUniformLocation(program, "u_image_height"), static_cast<float>(H));
-    for (size_t i = 0; i < lights.size(); ++i) {
+    gl.Uniform1f(gl.GetUniformLocation(program, "u_image_height"), static_cast<float>(f.H));
+    for (size_t i = 0; i < f.lights.size(); ++i) {
       const std::string idx = fmt::format("[{}]", i);
       gl.Uniform1i(gl.GetUniformLocation(program, ("u_light_type" + idx).c_str()),
-                   lights[i]->type == Light::Type::kArea ? 1 : 0);
-      const Vec3 n = T_camera_base.linear() * lights[i]->direction_in_base.normalized();
+                   f.lights[i]->type == Light::Type::kArea ? 1 : 0);
+      const Vec3 n = f.T_camera_base.linear() * f.lights[i]->direction_in_base.normalized();
       gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_normal" + idx).c_str()), static_cast<float>(n.x()),
                    static_cast<float>(n.y()), static_cast<float>(n.z()));
-      const double area = lights[i]->type == Light::Type::kArea ? lights[i]->width_m * lights[i]->height_m : 1.0;
-      const Vec3 power = lights[i]->intensity * area * lights[i]->color_rgb;
+      const double area = f.lights[i]->type == Light::Type::kArea ? f.lights[i]->width_m * f.lights[i]->height_m : 1.0;
+      const Vec3 power = f.lights[i]->intensity * area * f.lights[i]->color_rgb;
       gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_power" + idx).c_str()), static_cast<float>(power.x()),
                    static_cast<float>(power.y()), static_cast<float>(power.z()));
-      SetMatrix(gl, program, ("u_light_vp" + idx).c_str(), light_vp[i]);
+      SetMatrix(gl, program, ("u_light_vp" + idx).c_str(), f.light_vp[i]);
       gl.Uniform1i(gl.GetUniformLocation(program, ("u_shadow" + idx).c_str()), static_cast<GLint>(i));
     }
   }
@@ -353,76 +390,83 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     gl.ActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(i));
     gl.BindTexture(GL_TEXTURE_2D, g.shadow_depth[i]);
   }
+}
 
-  // One pass: the meshed parts, then each analytic cylinder.
-  auto draw_scene = [&](int m, double cx, double cy) {
-    const Eigen::Matrix4f P = ProjectionFromK(k.fx, k.fy, cx, cy, W, H);
-    gl.Enable(GL_DEPTH_TEST);
-    gl.DepthFunc(GL_LESS);
-    gl.Disable(GL_BLEND);
-    gl.BindVertexArray(g.vao);
-    gl.UseProgram(g.mesh[m]);
-    SetMatrix(gl, g.mesh[m], "u_projection", P);
-    gl.DrawArrays(GL_TRIANGLES, 0, mesh.mesh_vertex_count);
-    const GLuint cyl = g.cylinder[m];
-    gl.UseProgram(cyl);
-    SetMatrix(gl, cyl, "u_projection", P);
-    gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(k.fx), static_cast<float>(k.fy),
-                 static_cast<float>(cx), static_cast<float>(cy));
-    // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
-    gl.Enable(GL_SAMPLE_SHADING);
-    gl.MinSampleShading(1.0f);
-    for (const CylinderImpostor& c : mesh.cylinders) {
-      gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
-                   static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
-      gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_axis"), static_cast<float>(c.u_camera.x()),
-                   static_cast<float>(c.u_camera.y()), static_cast<float>(c.u_camera.z()));
-      gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_length"), static_cast<float>(c.length_m));
-      gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
-      gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
-    }
-    gl.Disable(GL_SAMPLE_SHADING);
-  };
+// One pass with principal point (cx, cy): the meshed parts, then each analytic cylinder.
+void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const Eigen::Matrix4f P = ProjectionFromK(f.k.fx, f.k.fy, cx, cy, f.W, f.H);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.Disable(GL_BLEND);
+  gl.BindVertexArray(g.vao);
+  gl.UseProgram(g.mesh[m]);
+  SetMatrix(gl, g.mesh[m], "u_projection", P);
+  gl.DrawArrays(GL_TRIANGLES, 0, f.mesh.mesh_vertex_count);
+  const GLuint cyl = g.cylinder[m];
+  gl.UseProgram(cyl);
+  SetMatrix(gl, cyl, "u_projection", P);
+  gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(f.k.fx), static_cast<float>(f.k.fy),
+               static_cast<float>(cx), static_cast<float>(cy));
+  // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
+  gl.Enable(GL_SAMPLE_SHADING);
+  gl.MinSampleShading(1.0f);
+  for (const CylinderImpostor& c : f.mesh.cylinders) {
+    gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
+                 static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
+    gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_axis"), static_cast<float>(c.u_camera.x()),
+                 static_cast<float>(c.u_camera.y()), static_cast<float>(c.u_camera.z()));
+    gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_length"), static_cast<float>(c.length_m));
+    gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
+    gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
+  }
+  gl.Disable(GL_SAMPLE_SHADING);
+}
 
+// The supersampling (or MSAA) passes, each added into the accumulation buffer with weight 1 / passes.
+void Renderer::AccumulatePasses(const Frame& f) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
   const bool msaa = options_.msaa_samples > 1;
   const std::vector<Eigen::Vector2d> offsets =
       msaa ? MsaaPassOffsets(options_.samples_per_pixel / options_.msaa_samples, options_.msaa_samples)
            : SupersamplingOffsets(options_.samples_per_pixel);
   gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
-  gl.Viewport(0, 0, W, H);
+  gl.Viewport(0, 0, f.W, f.H);
   gl.ClearColor(0, 0, 0, 0);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   const float weight = 1.0f / static_cast<float>(offsets.size());
   for (size_t s = 0; s < offsets.size(); ++s) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa ? g.ms_fbo : g.pass_fbo);
-    gl.Viewport(0, 0, W, H);
-    gl.ClearColor(background, background, background, 1.0f);
+    gl.Viewport(0, 0, f.W, f.H);
+    gl.ClearColor(f.background, f.background, f.background, 1.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (!flat) {
+    if (!f.flat) {
       // This pass's point on each area light (stratified like the pixel samples).
-      for (const GLuint program : {g.mesh[mode], g.cylinder[mode]}) {
+      for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
         gl.UseProgram(program);
-        for (size_t i = 0; i < lights.size(); ++i) {
-          Vec3 p = lights[i]->position_in_base;
-          if (lights[i]->type == Light::Type::kArea) {
-            const Vec3 n = lights[i]->direction_in_base.normalized();
+        for (size_t i = 0; i < f.lights.size(); ++i) {
+          Vec3 p = f.lights[i]->position_in_base;
+          if (f.lights[i]->type == Light::Type::kArea) {
+            const Vec3 n = f.lights[i]->direction_in_base.normalized();
             const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
             const Eigen::Vector2d xi = offsets[(s * 7 + 3) % offsets.size()];
-            p += xi.x() * lights[i]->width_m * e1 + xi.y() * lights[i]->height_m * e2;
+            p += xi.x() * f.lights[i]->width_m * e1 + xi.y() * f.lights[i]->height_m * e2;
           }
-          const Vec3 pc = T_camera_base * p;
+          const Vec3 pc = f.T_camera_base * p;
           gl.Uniform3f(gl.GetUniformLocation(program, fmt::format("u_light_pos[{}]", i).c_str()),
                        static_cast<float>(pc.x()), static_cast<float>(pc.y()), static_cast<float>(pc.z()));
         }
       }
     }
     // Shift the principal point by -s: pixel i then samples the image at i + s.
-    draw_scene(mode, k.cx - offsets[s].x(), k.cy - offsets[s].y());
+    DrawScene(f, f.mode, f.k.cx - offsets[s].x(), f.k.cy - offsets[s].y());
     if (msaa) {  // resolve: the mean of the pass's samples
       gl.BindFramebuffer(GL_READ_FRAMEBUFFER, g.ms_fbo);
       gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, g.pass_fbo);
-      gl.BlitFramebuffer(0, 0, W, H, 0, 0, W, H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.BlitFramebuffer(0, 0, f.W, f.H, 0, 0, f.W, f.H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     // Add this pass into the accumulation buffer.
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
@@ -438,7 +482,13 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }
   gl.Disable(GL_BLEND);
+}
 
+// The accumulated image, and depth and masks when asked for, rows flipped so that v points down.
+RenderedImage Renderer::ReadBack(const Frame& f) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const int W = f.W, H = f.H;
   RenderedImage out;
   out.width = W;
   out.height = H;
@@ -458,7 +508,7 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     gl.Viewport(0, 0, W, H);
     gl.ClearColor(0, 0, 0, 0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    draw_scene(2, k.cx, k.cy);
+    DrawScene(f, 2, f.k.cx, f.k.cy);
     gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, buffer.data());
     if (options_.depth) out.depth_m.resize(pixels);
     if (options_.masks) out.mask.resize(pixels);
@@ -475,8 +525,6 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
       }
     }
   }
-  const GLenum error = gl.GetError();
-  if (error != GL_NO_ERROR) throw RunError(fmt::format("renderer: OpenGL error 0x{:x}", error));
   return out;
 }
 

@@ -88,6 +88,13 @@ class Renderer {
 
  private:
   struct Gl;
+  struct Frame;  // one Render() call's camera, meshes, lights, materials
+  void PrepareTargets(int width, int height);
+  void DrawShadowMaps(Frame& frame, const Iso3& T_base_effector);
+  void SetSharedUniforms(const Frame& frame);
+  void DrawScene(const Frame& frame, int program_mode, double cx, double cy);
+  void AccumulatePasses(const Frame& frame);
+  RenderedImage ReadBack(const Frame& frame);
   RenderOptions options_;
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;

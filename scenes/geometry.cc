@@ -84,6 +84,22 @@ Mat3 NearestRotation(const Mat3& M) {
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
+Iso3 BestRigidMotion(const std::vector<Vec3>& src, const std::vector<Vec3>& dst) {
+  Vec3 cs = Vec3::Zero(), cd = Vec3::Zero();
+  for (size_t i = 0; i < src.size(); ++i) cs += src[i], cd += dst[i];
+  cs /= static_cast<double>(src.size());
+  cd /= static_cast<double>(src.size());
+  Mat3 H = Mat3::Zero();
+  for (size_t i = 0; i < src.size(); ++i) H += (src[i] - cs) * (dst[i] - cd).transpose();
+  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0.0) D(2, 2) = -1.0;
+  Iso3 T = Iso3::Identity();
+  T.linear() = svd.matrixV() * D * svd.matrixU().transpose();
+  T.translation() = cd - T.linear() * cs;
+  return T;
+}
+
 bool AllFinite(const Iso3& T) { return T.matrix().allFinite(); }
 
 }  // namespace sgcal

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -46,6 +47,12 @@ double RotationAngleBetween(const Mat3& R_a, const Mat3& R_b);
 
 // Projects a nearly-orthonormal matrix onto SO(3) (polar decomposition by SVD).
 Mat3 NearestRotation(const Mat3& M);
+
+// The proper rigid motion T (det R = +1) that best maps src onto dst in the
+// least-squares sense, dst_i ~ R src_i + t (Kabsch: SVD of the centred
+// cross-covariance, the sign of the last singular vector fixed). Needs
+// src.size() == dst.size() >= 3.
+Iso3 BestRigidMotion(const std::vector<Vec3>& src, const std::vector<Vec3>& dst);
 
 // True when every entry is finite.
 bool AllFinite(const Iso3& T);

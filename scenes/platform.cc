@@ -22,7 +22,16 @@ bool Collinear(const Vec3& p1, const Vec3& p3, const Vec3& p5) {
 
 }  // namespace
 
-std::optional<ValidationError> PlatformSpec::Validate() const {
+std::string ValidationError::Message() const {
+  return fmt::format("field '{}': expected {}, got {}", field, expected, got);
+}
+
+std::string PlatformSpec::Validate() const {
+  const std::optional<ValidationError> e = FirstProblem();
+  return e ? e->Message() : "";
+}
+
+std::optional<ValidationError> PlatformSpec::FirstProblem() const {
   for (size_t j = 0; j < 6; ++j) {
     if (!A_in_base[j].allFinite())
       return ValidationError{fmt::format("base_joints_m[{}]", j), "three finite numbers", Str(A_in_base[j])};
@@ -109,7 +118,7 @@ Platform::Platform(const PlatformSpec& spec) : spec_(spec) {
 }
 
 Platform Platform::Create(const PlatformSpec& spec) {
-  if (const auto error = spec.Validate()) {
+  if (const auto error = spec.FirstProblem()) {
     throw InputError("platform", error->field, error->expected, error->got);
   }
   return Platform(spec);

@@ -48,6 +48,7 @@ struct ValidationError {
   std::string field;     // e.g. "stroke_m", "base_joints_m[2]"
   std::string expected;  // e.g. "q_min < q_max"
   std::string got;       // e.g. "[0.1, 0.05]"
+  std::string Message() const;  // "field 'F': expected E, got G"
 };
 
 // Everything that defines a platform; plain data, validated by Platform::Create.
@@ -67,7 +68,10 @@ struct PlatformSpec {
   // values, positive radii, q_min < q_max, an ordered observed section, three
   // non-collinear joints 1, 3, 5 on each plate (identification frames), and a
   // home pose inside the stroke, inside the joint limits and non-singular.
-  std::optional<ValidationError> Validate() const;
+  // (The scene reader uses the field to point at the YAML line.)
+  std::optional<ValidationError> FirstProblem() const;
+  // Like every Options struct's: empty when usable, else "field 'F': expected E, got G".
+  std::string Validate() const;
 };
 
 class Platform {

@@ -24,7 +24,12 @@ const std::vector<std::string>& MaterialParts() {
   return parts;
 }
 
-std::optional<ValidationError> ValidateScene(const Scene& scene) {
+std::string ValidateScene(const Scene& scene) {
+  const std::optional<ValidationError> e = FirstSceneProblem(scene);
+  return e ? e->Message() : "";
+}
+
+std::optional<ValidationError> FirstSceneProblem(const Scene& scene) {
   if (scene.cameras.empty()) return ValidationError{"cameras", "at least one camera", "none"};
   const Platform& platform = scene.platform;
   const LegState legs = InverseKinematics(platform, platform.T_base_effector_home());

@@ -52,7 +52,10 @@ struct Scene {
 // 1..6 once per camera, every observed leg's observed section in front of its
 // camera and inside its image at the home pose (a camera looking away fails
 // here), materials and lights in range. Returns {field, expected, got} of the
-// first problem, with fields named as in the YAML file.
-std::optional<ValidationError> ValidateScene(const Scene& scene);
+// first problem, with fields named as in the YAML file (the scene reader
+// points at the YAML line with it).
+std::optional<ValidationError> FirstSceneProblem(const Scene& scene);
+// Like every Options struct's Validate(): empty when usable, else the message.
+std::string ValidateScene(const Scene& scene);
 
 }  // namespace sgcal

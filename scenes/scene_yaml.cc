@@ -99,7 +99,7 @@ Platform ReadPlatform(const YamlField& f) {
     s.joint_limits = JointLimits{.base_max_rad = l["base"].Double(), .effector_max_rad = l["effector"].Double()};
   }
   s.T_base_effector_home = ReadPose(f["home_pose"]);
-  if (const auto error = s.Validate()) {
+  if (const auto error = s.FirstProblem()) {
     f.Find(error->field).Fail(error->expected, error->got);
   }
   return Platform::Create(s);
@@ -302,7 +302,7 @@ Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
   const SensorOptions sensor = root.has("sensor") ? ReadSensor(root["sensor"]) : SensorOptions{};
   Scene scene{.name = name, .seed = seed, .platform = platform, .cameras = cameras, .lights = lights,
               .materials = materials, .pose_plan = plan, .sensor = sensor};
-  if (const auto error = ValidateScene(scene)) root.Find(error->field).Fail(error->expected, error->got);
+  if (const auto error = FirstSceneProblem(scene)) root.Find(error->field).Fail(error->expected, error->got);
   try {
     ResolvePosePlan(scene.platform, scene.pose_plan, scene.seed);
   } catch (const InputError& e) {
@@ -323,15 +323,10 @@ Scene LoadSceneFile(const std::string& path) {
   return ParseSceneYaml(ss.str(), path);
 }
 
-std::string SceneToYaml(const Scene& scene) {
-  const PlatformSpec& s = scene.platform.spec();
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "format" << YAML::Value << kFormat;
-  out << YAML::Key << "version" << YAML::Value << kVersion;
-  out << YAML::Key << "name" << YAML::Value << scene.name;
-  out << YAML::Key << "seed" << YAML::Value << scene.seed;
+namespace {
 
+// SceneToYaml, one section each (the keys of docs/scene-format.md).
+void EmitPlatform(YAML::Emitter& out, const PlatformSpec& s) {
   out << YAML::Key << "platform" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "name" << YAML::Value << s.name;
   out << YAML::Key << "base_joints_m" << YAML::Value << YAML::BeginSeq;
@@ -369,9 +364,11 @@ std::string SceneToYaml(const Scene& scene) {
   EmitMatrix(out, s.T_base_effector_home);
   out << YAML::EndMap;
   out << YAML::EndMap;
+}
 
+void EmitCameras(YAML::Emitter& out, const std::vector<Camera>& cameras) {
   out << YAML::Key << "cameras" << YAML::Value << YAML::BeginSeq;
-  for (const Camera& c : scene.cameras) {
+  for (const Camera& c : cameras) {
     out << YAML::BeginMap;
     out << YAML::Key << "name" << YAML::Value << c.name;
     out << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginMap;
@@ -394,9 +391,11 @@ std::string SceneToYaml(const Scene& scene) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+}
 
+void EmitLights(YAML::Emitter& out, const std::vector<Light>& lights) {
   out << YAML::Key << "lights" << YAML::Value << YAML::BeginSeq;
-  for (const Light& l : scene.lights) {
+  for (const Light& l : lights) {
     out << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "type" << YAML::Value << ToString(l.type);
     if (l.type != Light::Type::kEnvironment) {
@@ -416,9 +415,11 @@ std::string SceneToYaml(const Scene& scene) {
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
+}
 
+void EmitMaterials(YAML::Emitter& out, const std::map<std::string, Material>& materials) {
   out << YAML::Key << "materials" << YAML::Value << YAML::BeginMap;
-  for (const auto& [part, m] : scene.materials) {
+  for (const auto& [part, m] : materials) {
     out << YAML::Key << part << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "base_color_rgb" << YAML::Value;
     EmitVec(out, m.base_color_rgb);
@@ -428,8 +429,9 @@ std::string SceneToYaml(const Scene& scene) {
     out << YAML::EndMap;
   }
   out << YAML::EndMap;
+}
 
-  const SensorOptions& so = scene.sensor;
+void EmitSensor(YAML::Emitter& out, const SensorOptions& so) {
   out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "enabled" << YAML::Value << (so.enabled ? "true" : "false");
   out << YAML::Key << "exposure_photons" << YAML::Value << Num(so.exposure_photons);
@@ -447,8 +449,9 @@ std::string SceneToYaml(const Scene& scene) {
   out << YAML::Key << "exposures_averaged" << YAML::Value << so.exposures_averaged;
   out << YAML::Key << "noise" << YAML::Value << (so.noise ? "true" : "false");
   out << YAML::EndMap;
+}
 
-  const PosePlan& p = scene.pose_plan;
+void EmitPosePlan(YAML::Emitter& out, const PosePlan& p) {
   out << YAML::Key << "poses" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "plan" << YAML::Value << ToString(p.kind);
   if (p.kind != PosePlan::Kind::kExplicit) out << YAML::Key << "count" << YAML::Value << p.count;
@@ -479,6 +482,23 @@ std::string SceneToYaml(const Scene& scene) {
     out << YAML::EndSeq;
   }
   out << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string SceneToYaml(const Scene& scene) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "format" << YAML::Value << kFormat;
+  out << YAML::Key << "version" << YAML::Value << kVersion;
+  out << YAML::Key << "name" << YAML::Value << scene.name;
+  out << YAML::Key << "seed" << YAML::Value << scene.seed;
+  EmitPlatform(out, scene.platform.spec());
+  EmitCameras(out, scene.cameras);
+  EmitLights(out, scene.lights);
+  EmitMaterials(out, scene.materials);
+  EmitSensor(out, scene.sensor);
+  EmitPosePlan(out, scene.pose_plan);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

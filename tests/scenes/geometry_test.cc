@@ -44,5 +44,26 @@ TEST(GeometryTest, NearestRotationRepairsRoundedMatrices) {
   EXPECT_LT((fixed - R).norm(), 1e-7);
 }
 
+// Kabsch: random rigid motions of random point sets are recovered exactly,
+// and a mirrored set gets a proper rotation (det +1), never the reflection.
+TEST(GeometryTest, BestRigidMotionRecoversRandomMotionsAndStaysProper) {
+  Rng rng(14, 0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Iso3 T = testing::RandomRigid(rng, 3.1, 2.0);
+    std::vector<Vec3> src, dst;
+    const int n = 3 + trial % 8;
+    for (int i = 0; i < n; ++i) {
+      src.emplace_back(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+      dst.push_back(T * src.back());
+    }
+    const Iso3 E = BestRigidMotion(src, dst);
+    EXPECT_LT(testing::PositionError(E, T), 1e-12) << trial;
+    EXPECT_LT(testing::RotationError(E, T), 1e-12) << trial;
+    std::vector<Vec3> mirrored = dst;
+    for (Vec3& p : mirrored) p.z() = -p.z();
+    EXPECT_NEAR(BestRigidMotion(src, mirrored).linear().determinant(), 1.0, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace sgcal

@@ -151,7 +151,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(SceneYamlTest, DefaultSceneIsThePapersSetUp) {
   const Scene s = DefaultScene();
-  EXPECT_EQ(ValidateScene(s), std::nullopt);
+  EXPECT_EQ(FirstSceneProblem(s), std::nullopt);
+  EXPECT_EQ(ValidateScene(s), "");
   ASSERT_EQ(s.cameras.size(), 3u);  // L = 3 placements (section 4.1)
   int equations = 0;
   std::array<int, 6> seen{};
