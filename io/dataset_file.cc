@@ -36,8 +36,8 @@ DatasetManifest ReadDatasetManifest(const std::string& dataset_dir) {
     } else {
       e.frame = r.String(r.Get(jf, "truth", fp), fp + ".truth");
     }
-    e.id = r.Has(jf, "id") ? r.String(jf["id"], fp + ".id") : "";
-    if (r.Has(jf, "camera")) e.camera = r.String(jf["camera"], fp + ".camera");
+    e.id = r.Has(jf, "id") ? r.Name(jf["id"], fp + ".id") : "";
+    if (r.Has(jf, "camera")) e.camera = r.Name(jf["camera"], fp + ".camera");
     if (r.Has(jf, "camera_placement")) e.camera_placement = r.Integer(jf["camera_placement"], fp + ".camera_placement");
     if (r.Has(jf, "pose_index")) e.pose_index = r.Integer(jf["pose_index"], fp + ".pose_index");
     if (r.Has(jf, "shot_index")) e.shot_index = r.Integer(jf["shot_index"], fp + ".shot_index");
@@ -70,9 +70,9 @@ FrameInfo ReadFrameInfo(const std::string& path) {
   const JsonReader r{path};
   FrameInfo f;
   if (!root.is_object()) throw InputError(path, "(top level)", "an object", ShortJson(root));
-  f.id = r.Has(root, "id") ? r.String(root["id"], "id") : "";
+  f.id = r.Has(root, "id") ? r.Name(root["id"], "id") : "";
   const json& cam = r.Get(root, "camera", "");
-  f.camera_name = r.String(r.Get(cam, "name", "camera"), "camera.name");
+  f.camera_name = r.Name(r.Get(cam, "name", "camera"), "camera.name");
   const Eigen::Matrix3d K = r.Matrix3(r.Get(cam, "K", "camera"), "camera.K");
   PinholeIntrinsics& k = f.intrinsics;
   k.fx = K(0, 0);

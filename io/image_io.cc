@@ -85,9 +85,33 @@ void WriteFloatExr(const std::string& path, int width, int height, const std::ve
   Write(path, spec, values.data());
 }
 
-GrayImage ReadGrayImage(const std::string& path) {
+namespace {
+
+// An image file that is a regular file, and a header whose size sgcal accepts
+// (docs/limits.md), before any pixel is read.
+std::unique_ptr<oiio::ImageInput> OpenImage(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: cannot read the image (no such file)", path));
+  if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: not a regular file (expected an image)", path));
+  if (fs::file_size(path, ec) > kMaxImageFileBytes)
+    throw InputError(fmt::format("{}: more than {} bytes (docs/limits.md)", path, kMaxImageFileBytes));
   auto in = oiio::ImageInput::open(path);
   if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  const oiio::ImageSpec& spec = in->spec();
+  const std::uint64_t pixels = static_cast<std::uint64_t>(std::max(spec.width, 0)) * static_cast<std::uint64_t>(std::max(spec.height, 0));
+  if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
+      pixels > kMaxImagePixels || spec.nchannels < 1 || spec.nchannels > 4 || spec.depth > 1)
+    throw InputError(fmt::format("{}: field 'size': expected a 2-D image of at most {}x{} px, {} Mpx and 4 channels, "
+                                 "got {}x{}x{} px, {} channels",
+                                 path, kMaxImageSide, kMaxImageSide, kMaxImagePixels / 1000000, spec.width, spec.height,
+                                 spec.depth, spec.nchannels));
+  return in;
+}
+
+}  // namespace
+
+GrayImage ReadGrayImage(const std::string& path) {
+  auto in = OpenImage(path);
   const oiio::ImageSpec& spec = in->spec();
   GrayImage img;
   img.width = spec.width;
@@ -110,8 +134,7 @@ GrayImage ReadGrayImage(const std::string& path) {
 }
 
 FloatImage ReadFloatExr(const std::string& path) {
-  auto in = oiio::ImageInput::open(path);
-  if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
+  auto in = OpenImage(path);
   const oiio::ImageSpec& spec = in->spec();
   FloatImage img;
   img.width = spec.width;

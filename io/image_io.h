@@ -30,6 +30,11 @@ void WriteRgbImage(const std::string& path, int width, int height, const std::ui
 void WriteFloatExr(const std::string& path, int width, int height, const std::vector<float>& values,
                    const ImageMetadata& metadata);
 
+// Limits on images sgcal reads (docs/limits.md).
+inline constexpr int kMaxImageSide = 32768;                      // px
+inline constexpr std::uint64_t kMaxImagePixels = 150'000'000;    // 150 Mpx
+inline constexpr std::uint64_t kMaxImageFileBytes = 2ull << 30;  // 2 GiB
+
 // Reads an 8- or 16-bit image as grey levels: one channel as it is, a colour
 // image (3 or 4 channels, alpha ignored) as its luma 0.299 R + 0.587 G +
 // 0.114 B (ITU-R BT.601, as cv::COLOR_RGB2GRAY), rounded.

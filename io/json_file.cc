@@ -17,16 +17,39 @@ namespace sgcal {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(fmt::format("{}: cannot open (expected {})", path, what));
+  // FIFOs, devices (/dev/zero) and folders would hang, exhaust memory or fail obscurely.
+  if (!fs::is_regular_file(st)) throw InputError(fmt::format("{}: not a regular file (expected {})", path, what));
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) throw InputError(fmt::format("{}: cannot open (expected {}): {}", path, what, ec.message()));
+  if (size > max_bytes)
+    throw InputError(fmt::format("{}: {} bytes, more than the {} bytes sgcal reads for {} (docs/limits.md)", path, size,
+                                 max_bytes, what));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open (expected {})", path, what));
+  std::string text(static_cast<size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size)
+    throw InputError(fmt::format("{}: cannot read the whole file (expected {})", path, what));
+  return text;
+}
+
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& format) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot open (expected {} JSON file)", path,
-                                 format.empty() ? std::string("a") : "an " + format));
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text =
+      ReadInputFile(path, kMaxJsonBytes, format.empty() ? std::string("a JSON file") : "an " + format + " JSON file");
   json j;
   try {
-    j = json::parse(ss.str());
+    // Nesting deeper than kMaxJsonDepth is refused while parsing: nothing sgcal reads nests that deep,
+    // and a value of 100,000 nested arrays would overflow the stack when printed.
+    j = json::parse(text, [&](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxJsonDepth)
+        throw InputError(fmt::format("{}: not valid sgcal JSON: nested deeper than {} levels (docs/limits.md)", path,
+                                     kMaxJsonDepth));
+      return true;
+    });
   } catch (const json::exception& e) {  // syntax errors, and numbers out of range (1e999)
     throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
@@ -52,7 +75,18 @@ void WriteTextFileAtomic(const std::string& path, const std::string& content) {
 }
 
 std::string ShortJson(const json& value, size_t max_chars) {
-  std::string s = value.dump();
+  // Containers are described, never dumped whole (they may be huge).
+  if (value.is_array()) {
+    if (value.empty()) return "[]";
+    bool flat = value.size() <= 16;
+    for (const json& v : value) flat = flat && v.is_primitive();
+    if (!flat) return fmt::format("an array of {} elements", value.size());
+  } else if (value.is_object()) {
+    return value.empty() ? "{}" : fmt::format("an object with {} keys", value.size());
+  } else if (value.is_string() && value.get_ref<const std::string&>().size() > max_chars) {
+    return json(value.get_ref<const std::string&>().substr(0, max_chars)).dump() + "...";
+  }
+  std::string s = value.dump(-1, ' ', false, json::error_handler_t::replace);
   return s.size() > max_chars ? s.substr(0, max_chars > 3 ? max_chars - 3 : 0) + "..." : s;
 }
 
@@ -72,12 +106,22 @@ double JsonReader::Number(const json& j, const std::string& path) const {
 
 int JsonReader::Integer(const json& j, const std::string& path) const {
   if (!j.is_number_integer()) throw InputError(file, path, "an integer", ShortJson(j));
-  return j.get<int>();
+  // Range-checked before narrowing: 4294967297 is not leg 1.
+  const bool fits = j.is_number_unsigned() ? j.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT32_MAX)
+                                           : j.get<std::int64_t>() >= INT32_MIN && j.get<std::int64_t>() <= INT32_MAX;
+  if (!fits) throw InputError(file, path, "an integer in -2147483648..2147483647", ShortJson(j));
+  return static_cast<int>(j.get<std::int64_t>());
 }
 
 std::string JsonReader::String(const json& j, const std::string& path) const {
   if (!j.is_string()) throw InputError(file, path, "a string", ShortJson(j));
   return j.get<std::string>();
+}
+
+std::string JsonReader::Name(const json& j, const std::string& path) const {
+  const std::string s = String(j, path);
+  if (const std::string bad = PortableNameProblem(s); !bad.empty()) throw InputError(file, path, kPortableNameRule, bad);
+  return s;
 }
 
 Vec3 JsonReader::Vector3(const json& j, const std::string& path) const {

@@ -3,6 +3,7 @@
 // atomic writes (a temporary file in the same folder, then a rename).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,8 +12,18 @@
 
 namespace sgcal {
 
-// Reads a JSON file. InputError naming the file when it cannot be opened, is
-// not valid JSON (numbers out of range included), or, when `format` is not
+// Limits on what sgcal reads (docs/limits.md).
+inline constexpr std::uintmax_t kMaxJsonBytes = 512ull << 20;  // 512 MiB
+inline constexpr int kMaxJsonDepth = 64;                       // nesting levels
+
+// The bytes of an input file: InputError naming the file when it does not
+// exist, is not a regular file (a folder, FIFO or device), or is larger than
+// `max_bytes`; `what` says what was expected ("a scene file").
+std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
+
+// Reads a JSON file (ReadInputFile, at most kMaxJsonBytes). InputError naming
+// the file when it cannot be read, is not valid JSON (numbers out of range
+// included), nests deeper than kMaxJsonDepth, or, when `format` is not
 // empty, is not an object whose "format" is `format`.
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& format = "");
 
@@ -34,6 +45,8 @@ struct JsonReader {
   double Number(const nlohmann::json& j, const std::string& path) const;  // finite
   int Integer(const nlohmann::json& j, const std::string& path) const;
   std::string String(const nlohmann::json& j, const std::string& path) const;
+  // A string that will name a file or folder: PortableNameProblem (scenes/errors.h) must find nothing.
+  std::string Name(const nlohmann::json& j, const std::string& path) const;
   Vec3 Vector3(const nlohmann::json& j, const std::string& path) const;
   Eigen::Matrix3d Matrix3(const nlohmann::json& j, const std::string& path) const;  // 3 rows of 3
   Eigen::Matrix4d Matrix4(const nlohmann::json& j, const std::string& path) const;  // 4 rows of 4

@@ -137,7 +137,7 @@ ObservationSet LoadObservations(const std::string& path) {
     const std::string fp = fmt::format("frames[{}]", f);
     const json& jf = frames[f];
     FrameObservation fo;
-    fo.id = r.Has(jf, "id") && jf["id"].is_string() ? jf["id"].get<std::string>() : fp;
+    fo.id = r.Has(jf, "id") ? r.String(jf["id"], fp + ".id") : fp;
     fo.camera = r.String(r.Get(jf, "camera", fp), fp + ".camera");
     fo.camera_placement = r.Integer(r.Get(jf, "camera_placement", fp), fp + ".camera_placement");
     fo.pose_index = r.Integer(r.Get(jf, "pose_index", fp), fp + ".pose_index");

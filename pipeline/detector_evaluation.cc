@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/log.h"
+#include "pipeline/output_dir.h"
 #include "render/ground_truth.h"
 #include "io/image_io.h"
 #include "io/json_file.h"
@@ -246,12 +247,8 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
   WriteTextFileAtomic((dir / "detector_evaluation.csv").string(), csv.str());
   WriteTextFileAtomic((dir / "detector_evaluation.json").string(), out.dump(2) + "\n");
   // The plot, with Debian's python3-matplotlib (scripts/plot_detector_evaluation.py).
-  const fs::path script = fs::path(SGCAL_SOURCE_DIR) / "scripts" / "plot_detector_evaluation.py";
-  if (fs::exists(script) && fs::exists("/usr/bin/python3")) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}' '{}' 2>&1", script.string(),
-                                        (dir / "detector_evaluation.csv").string(), (dir / "detector_evaluation.png").string());
-    if (std::system(cmd.c_str()) != 0) LogInfo("evaluate-detector: the plot could not be made (is python3-matplotlib installed?)");
-  }
+  RunPlotScript("plot_detector_evaluation.py",
+                {(dir / "detector_evaluation.csv").string(), (dir / "detector_evaluation.png").string()});
   return summary;
 }
 

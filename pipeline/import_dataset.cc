@@ -118,7 +118,8 @@ std::string ImportOptions::Validate() const {
   if (camera_file.empty()) return "camera: expected a cv::FileStorage YAML or JSON file";
   if (placements.empty()) return "placements: expected the camera name of each placement";
   for (const std::string& p : placements)
-    if (p.empty()) return "placements: expected non-empty camera names";
+    if (const std::string bad = PortableNameProblem(p); !bad.empty())
+      return fmt::format("placements: expected {}, got {}", kPortableNameRule, bad);
   return "";
 }
 

@@ -30,8 +30,9 @@ class StagedOutputDir {
   bool committed_ = false;
 };
 
-// Runs scripts/<script> with /usr/bin/python3 and the arguments (quoted);
-// false (and a log line) when Python or matplotlib is missing or it fails.
+// Runs scripts/<script> with /usr/bin/python3 and the arguments as an
+// argument vector (posix_spawn, no shell; its output goes to stderr); false
+// (and a log line) when Python or matplotlib is missing or it fails.
 bool RunPlotScript(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace sgcal

@@ -27,6 +27,15 @@ class RunError : public std::runtime_error {
   explicit RunError(const std::string& message) : std::runtime_error(message) {}
 };
 
+// Names that become file or folder names (cameras, frame ids): 1 to 64
+// characters of [A-Za-z0-9._-], not starting with '.' or '-'. So a name from
+// input can never leave the folder it is written in ('/', '..'), hide a file,
+// or carry bytes that are not UTF-8. Empty when `name` is portable, else what
+// is wrong with it.
+std::string PortableNameProblem(const std::string& name);
+inline constexpr const char* kPortableNameRule =
+    "a name of 1 to 64 characters of A-Z a-z 0-9 . _ - not starting with '.' or '-'";
+
 [[noreturn]] void CheckFailed(const char* condition, const char* file, int line,
                               const std::string& message);
 

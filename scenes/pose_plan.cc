@@ -32,7 +32,7 @@ const char* ToString(PosePlan::Kind kind) {
 }
 
 std::string PosePlan::Validate() const {
-  if (kind != Kind::kExplicit && count < 1) return fmt::format("count: expected >= 1, got {}", count);
+  if (kind != Kind::kExplicit && (count < 1 || count > 100000)) return fmt::format("count: expected 1..100000, got {}", count);
   if (kind == Kind::kExplicit && poses.empty()) return "list: expected at least one pose, got none";
   if (!(band_fraction > 0.0 && band_fraction <= 0.5))
     return fmt::format("band_fraction: expected in (0, 0.5], got {}", band_fraction);
@@ -44,7 +44,9 @@ std::string PosePlan::Validate() const {
   if (!(workspace.stroke_margin_m >= 0.0)) return fmt::format("stroke_margin_m: expected >= 0, got {}", workspace.stroke_margin_m);
   if (!(workspace.min_rcond >= 0.0 && workspace.min_rcond < 1.0))
     return fmt::format("min_rcond: expected in [0, 1), got {}", workspace.min_rcond);
-  if (max_attempts_per_pose < 1) return fmt::format("max_attempts_per_pose: expected >= 1, got {}", max_attempts_per_pose);
+  // Bounded, so that no scene can make pose planning run for hours (docs/limits.md).
+  if (max_attempts_per_pose < 1 || max_attempts_per_pose > 100000)
+    return fmt::format("max_attempts_per_pose: expected 1..100000, got {}", max_attempts_per_pose);
   return "";
 }
 

@@ -109,6 +109,7 @@ Camera ReadCamera(const YamlField& f) {
   f.RequireMap({"name", "intrinsics", "distortion", "placement", "observed_legs"});
   Camera cam;
   cam.name = f["name"].String();
+  if (const std::string bad = PortableNameProblem(cam.name); !bad.empty()) f["name"].Fail(kPortableNameRule, bad);
   const YamlField k = f["intrinsics"];
   k.RequireMap({"width", "height", "focal_length_mm", "pixel_pitch_um", "fx", "fy", "cx", "cy"});
   const int width = k["width"].Int(), height = k["height"].Int();
@@ -275,9 +276,45 @@ void EmitMatrix(YAML::Emitter& out, const Iso3& T) {
   out << YAML::EndSeq;
 }
 
+// Refuses nesting deeper than sgcal's scenes ever need before yaml-cpp's
+// recursive parser sees it: flow brackets outside quotes and comments, and
+// block indentation.
+void CheckSceneNesting(const std::string& text, const std::string& source_name) {
+  int depth = 0, line = 1, column = 0;
+  char quote = 0;
+  bool comment = false, indent = true;
+  for (const char c : text) {
+    if (c == '\n') {
+      ++line, column = 0, comment = false, indent = true;
+      quote = 0;  // quoted scalars do not run over lines in sgcal scenes
+      continue;
+    }
+    ++column;
+    if (indent && c != ' ') indent = false;
+    if (indent && column > kMaxSceneIndent)
+      throw InputError(fmt::format("{}: line {}: expected indentation of at most {} columns (docs/limits.md), got more",
+                                   source_name, line, kMaxSceneIndent));
+    if (comment) continue;
+    if (quote) {
+      if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#') comment = true;
+    else if (c == '"' || c == '\'') quote = c;
+    else if (c == '[' || c == '{') {
+      if (++depth > kMaxSceneNesting)
+        throw InputError(fmt::format("{}: line {}: expected nesting of at most {} levels (docs/limits.md), got deeper",
+                                     source_name, line, kMaxSceneNesting));
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
+  CheckSceneNesting(text, source_name);
   const YamlField root = YamlField::Parse(text, source_name);
   root.RequireMap({"format", "version", "name", "seed", "platform", "cameras", "lights", "materials", "poses", "sensor"});
   if (root["format"].String() != kFormat) root["format"].Fail(std::string("'") + kFormat + "'");
@@ -315,6 +352,9 @@ Scene LoadSceneFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": not a regular file (expected a YAML scene file)");
+  if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > kMaxSceneBytes)
+    throw InputError(fmt::format("{}: {} bytes, more than the {} bytes of a scene file (docs/limits.md)", path,
+                                 std::filesystem::file_size(path, ec), kMaxSceneBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the scene file (expected a readable YAML file)");
   std::stringstream ss;

@@ -1,6 +1,7 @@
 #include "scenes/yaml_field.h"
 
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -165,8 +166,15 @@ Eigen::Matrix4d YamlField::Matrix4() const {
 
 void YamlField::RequireMap(std::initializer_list<const char*> allowed) const {
   if (!node_.IsDefined() || !node_.IsMap()) Fail("a map");
+  std::set<std::string> seen;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
+    // yaml-cpp keeps the first of two equal keys: a silent edit lost. Refuse it.
+    if (!seen.insert(key).second) {
+      const YAML::Mark m = kv.first.Mark();
+      throw InputError(fmt::format("{}: field '{}' (line {}): expected each key once, got a second '{}'", file_,
+                                   path_.empty() ? key : path_ + "." + key, m.line + 1, key));
+    }
     bool known = false;
     for (const char* a : allowed) known = known || key == a;
     if (!known) {

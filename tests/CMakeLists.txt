@@ -30,6 +30,9 @@ if(SGCAL_BUILD_RENDER)
 endif()
 sgcal_part_tests(pipeline LIBS sgcal_pipeline SOURCES ${PIPELINE_TEST_SOURCES})
 
+# Fuzz targets: their corpora replay in every build; libFuzzer builds with clang (tests/fuzz/README.md).
+add_subdirectory(fuzz)
+
 # The layer rule on #include lines (cmake/SgcalLayers.cmake checks the links).
 add_test(NAME layers.includes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${PROJECT_SOURCE_DIR})
 
