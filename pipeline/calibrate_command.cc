@@ -10,6 +10,7 @@
 #include "calib/measurements.h"
 #include "calib/paper_calibration.h"
 #include "io/json_file.h"
+#include "io/output_dir.h"
 #include "pipeline/log.h"
 #include "scenes/default_scene.h"
 #include "scenes/errors.h"
@@ -27,6 +28,7 @@ struct CalibrateArgs {
 };
 
 void RunCalibrate(const CalibrateArgs& a) {
+  PrepareOutputFile(a.out, "--out", {a.observations, a.scene_file});
   const Scene scene = a.scene_file.empty() ? DefaultScene() : LoadSceneFile(a.scene_file);
   CalibrationOptions o;
   o.method = *ParseCalibrationMethod(a.method);  // the option checks the word

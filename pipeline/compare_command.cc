@@ -12,6 +12,7 @@
 #include "calib/evaluation.h"
 #include "calib/calibration_report.h"
 #include "io/json_file.h"
+#include "io/output_dir.h"
 #include "scenes/errors.h"
 #include "scenes/random.h"
 #include "scenes/scene_yaml.h"
@@ -35,13 +36,14 @@ IdentificationParameters ReadParameters(const std::string& path) {
   for (int i = 0; i < kNumParameters; ++i) {
     const std::string& name = ParameterNames()[static_cast<size_t>(i)];
     const json& v = j["parameters"].contains(name) ? j["parameters"][name] : json();
-    if (!v.is_number()) throw InputError(path, "parameters." + name, "a number (m)", v.is_null() ? "nothing" : v.dump());
+    if (!v.is_number()) throw InputError(path, "parameters." + name, "a number (m)", v.is_null() ? "nothing" : ShortJson(v));
     p[i] = v.get<double>();
   }
   return p;
 }
 
 void RunCompare(const CompareArgs& a) {
+  if (!a.out.empty()) PrepareOutputFile(a.out, "--out", {a.result, a.truth, a.a_priori});
   const Scene truth = LoadSceneFile(a.truth);
   const IdentificationParameters gt = ParametersFromPlatform(truth.platform);
   const IdentificationParameters id = ReadParameters(a.result);

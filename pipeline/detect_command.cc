@@ -2,9 +2,11 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "io/dataset_file.h"
+#include "io/output_dir.h"
 #include "pipeline/log.h"
 #include "scenes/scene_yaml.h"
 #include "vision/detect_dataset.h"
@@ -14,7 +16,7 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay;
-  bool model_free = false;
+  bool model_free = false, force = false;
   int threads = 2;
 };
 
@@ -22,12 +24,25 @@ void RunDetect(const DetectArgs& a) {
   DetectDatasetOptions o;
   o.detector.kind = ParseDetectorKind(a.detector);
   o.detector.model_free = a.model_free;
-  o.overlay_dir = a.overlay;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
-  const Scene scene = LoadSceneFile(a.scene.empty() ? dataset.Path(dataset.scene) : a.scene);
+  const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
+  // The observations may not overwrite what they are made from.
+  std::vector<std::string> inputs = {dataset.manifest_path(), scene_file};
+  for (const DatasetEntry& e : dataset.frames) {
+    inputs.push_back(dataset.Path(e.frame));
+    inputs.push_back(dataset.Path(e.image));
+  }
+  PrepareOutputFile(a.out, "--out", inputs);
+  const Scene scene = LoadSceneFile(scene_file);
+  std::optional<StagedOutputDir> overlays;
+  if (!a.overlay.empty()) {
+    overlays.emplace(a.overlay, OutputOptions{"--overlay", "detect --overlay", a.force, {a.dataset, scene_file, a.out}});
+    o.overlay_dir = overlays->path().string();
+  }
   LogInfo("detecting legs in {} with the {} detector", a.dataset, a.detector);
   const DetectSummary s = DetectDataset(dataset, scene, o, a.out, FrameProgress("detected"));
+  if (overlays) overlays->Commit();
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }
 
@@ -50,6 +65,9 @@ void AddDetectCommand(CLI::App& app) {
                 "No a priori model: find pairs of long nearly parallel lines and write them per frame as numbered "
                 "\"cylinders\" (u pointing up the image) instead of legs");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red)");
+  cmd->add_flag("--force", a->force,
+                "Write the overlays into an existing folder that is not an earlier `sgcal detect --overlay` output "
+                "(beside its files, replacing only same-named ones)");
   cmd->callback([a] { RunDetect(*a); });
 }
 

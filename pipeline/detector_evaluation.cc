@@ -12,7 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/log.h"
-#include "pipeline/output_dir.h"
+#include "pipeline/plot.h"
+#include "io/output_dir.h"
 #include "render/ground_truth.h"
 #include "io/image_io.h"
 #include "io/json_file.h"
@@ -99,8 +100,7 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("evaluate-detector: " + invalid);
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec || !fs::is_directory(out_dir)) throw InputError(fmt::format("--out {}: cannot create the folder", out_dir));
+  if (!fs::is_directory(out_dir, ec)) throw InputError(fmt::format("--out {}: expected an existing folder", out_dir));
   const Scene scene = scene_file.empty() ? DefaultScene() : LoadSceneFile(scene_file);
   const Platform& p = scene.platform;
   const Camera& cam = scene.cameras[0];

@@ -55,7 +55,7 @@ struct EvaluateDetectorSummary {
 };
 
 // Writes DIR/detector_evaluation.csv, .json and, when Python's matplotlib is
-// available, DIR/detector_evaluation.png.
+// available, DIR/detector_evaluation.png; DIR must exist (the command stages it).
 EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const EvaluateDetectorOptions& options,
                                           const std::string& out_dir);
 

@@ -8,6 +8,7 @@
 
 #include "pipeline/evaluate_detector_command.h"
 #include "pipeline/detector_evaluation.h"
+#include "io/output_dir.h"
 #include "pipeline/log.h"
 #include "scenes/errors.h"
 
@@ -18,6 +19,7 @@ struct Args {
   std::string scene, out, noise = "0.5,1,2,4", detectors = "baseline,devernay,model";
   int shots = 10, samples = 16;
   std::uint64_t seed = 1;
+  bool force = false;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -45,7 +47,9 @@ void Run(const Args& a) {
   o.shots = a.shots;
   o.samples_per_pixel = a.samples;
   o.seed = a.seed;
-  const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, a.out);
+  StagedOutputDir out(a.out, OutputOptions{"--out", "evaluate-detector", a.force, {a.scene}});
+  const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, out.path().string());
+  out.Commit();
   std::printf("%-10s %-9s %12s %12s %12s\n", "noise_dn", "detector", "offset std", "offset bias", "CRLB (px)");
   for (const auto& r : s.rows)
     if (r.metric == "offset_px")
@@ -69,7 +73,8 @@ void AddEvaluateDetectorCommand(CLI::App& app) {
   cmd->add_option("--shots", a->shots, "Images per pose and noise level (default 10)")->check(CLI::Range(2, 10000));
   cmd->add_option("--samples", a->samples, "Render samples per pixel (default 16)")->check(CLI::Range(1, 4096));
   cmd->add_option("--seed", a->seed, "Noise seed (default 1)");
-  cmd->add_option("--out", a->out, "Output folder")->required();
+  cmd->add_option("--out", a->out, "Output folder (replaced when it is an earlier evaluate-detector output)")->required();
+  cmd->add_flag("--force", a->force, "Write into an existing folder that is not an earlier evaluate-detector output");
   cmd->callback([a] { Run(*a); });
 }
 

@@ -8,7 +8,7 @@
 #include "pipeline/cli_options.h"
 #include "pipeline/import_dataset.h"
 #include "pipeline/log.h"
-#include "pipeline/output_dir.h"
+#include "io/output_dir.h"
 #include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
 
@@ -17,6 +17,7 @@ namespace {
 
 struct ImportArgs {
   std::string images, encoders, camera, placements, scene, out;
+  bool force = false;
 };
 
 void RunImport(const ImportArgs& a) {
@@ -37,7 +38,7 @@ void RunImport(const ImportArgs& a) {
       for (const Camera& c : scene->cameras) found = found || c.name == p;
       if (!found) throw InputError(fmt::format("--placements: expected cameras of scene '{}', got '{}'", scene->name, p));
     }
-  StagedOutputDir out(a.out);
+  StagedOutputDir out(a.out, OutputOptions{"--out", "import", a.force, {a.images, a.encoders, a.camera, a.scene}});
   LogInfo("importing {} with {} into {}", a.images, a.encoders, out.final_path().string());
   const ImportSummary s = ImportDataset(o, scene ? &*scene : nullptr, out.path().string());
   out.Commit();
@@ -61,7 +62,9 @@ void AddImportCommand(CLI::App& app) {
                   "Camera name of each placement, comma-separated, in camera_placement order (default: the cameras "
                   "of --scene)");
   cmd->add_option("--scene", a->scene, "Scene with the a priori model and placements, saved in the dataset as scene.yaml");
-  cmd->add_option("--out", a->out, "Dataset folder to write")->required();
+  cmd->add_option("--out", a->out, "Dataset folder to write (replaced when it is an earlier import; refused when it "
+                  "is another non-empty folder, unless --force)")->required();
+  cmd->add_flag("--force", a->force, "Write into an existing folder that is not an earlier `sgcal import` output");
   cmd->callback([a] { RunImport(*a); });
 }
 

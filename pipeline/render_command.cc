@@ -26,6 +26,7 @@ struct RenderArgs {
   bool exr = false, depth = false, masks = false;
   int threads = 2;
   double encoder_noise_um = 0.0;
+  bool force = false;
 };
 
 void RunRender(const RenderArgs& a) {
@@ -43,6 +44,7 @@ void RunRender(const RenderArgs& a) {
   o.exr = a.exr;
   o.threads = a.threads;
   o.encoder_noise_m = a.encoder_noise_um * 1e-6;
+  o.output = OutputOptions{"--out", "render", a.force, {a.scene_file}};
   LogInfo("rendering scene '{}' ({} cameras, pose plan {}, seed {}) into {}", scene.name, scene.cameras.size(),
           ToString(scene.pose_plan.kind), scene.seed, a.out);
   const DatasetSummary s = WriteDataset(scene, o, a.out, FrameProgress("rendered"));
@@ -58,7 +60,13 @@ void AddRenderCommand(CLI::App& app) {
       "Render the scene's pose plan for each camera placement: images, exact truth JSON per frame, manifest.json and "
       "the resolved scene.yaml in --out. The same scene and seed give the same bytes.");
   cmd->add_option("--scene", a->scene_file, "Scene file (YAML); default: the built-in scene 'deltalab'");
-  cmd->add_option("--out", a->out, "Output folder (created; an existing sgcal dataset there is replaced)")->required();
+  cmd->add_option("--out", a->out,
+                  "Output folder (created; an earlier `sgcal render` output there is replaced, another non-empty "
+                  "folder is refused unless --force)")
+      ->required();
+  cmd->add_flag("--force", a->force,
+                "Write into an existing folder that is not an earlier `sgcal render` output (beside its files, "
+                "replacing only same-named ones)");
   cmd->add_option("--seed", a->seed, "Seed for the pose plan and all noise (default: the scene's)");
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat (constant values, no lighting, no noise)")
       ->check(CLI::IsMember({"photoreal", "flat"}));

@@ -11,7 +11,8 @@
 #include "pipeline/baseline.h"
 #include "pipeline/cli_options.h"
 #include "pipeline/log.h"
-#include "pipeline/output_dir.h"
+#include "pipeline/plot.h"
+#include "io/output_dir.h"
 #include "pipeline/run_experiment.h"
 #include "scenes/default_scene.h"
 #include "scenes/errors.h"
@@ -26,7 +27,7 @@ struct RunArgs {
   std::optional<std::uint64_t> seed;
   int shots = 3, samples = 12, threads = 2, accuracy_poses = 10;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
-  bool overlays = false;
+  bool overlays = false, force = false;
 };
 
 void RunRun(const RunArgs& a) {
@@ -51,7 +52,7 @@ void RunRun(const RunArgs& a) {
   o.overlays = a.overlays;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
 
-  StagedOutputDir out(a.out);
+  StagedOutputDir out(a.out, OutputOptions{"--out", "run", a.force, {a.scene_file, a.expect}});
   LogInfo("run: scene '{}', seed {}, {} placements x {} poses x {} shots, into {}", scene.name, scene.seed,
           scene.cameras.size(), scene.pose_plan.kind == PosePlan::Kind::kExplicit ? scene.pose_plan.poses.size()
                                                                                    : static_cast<size_t>(scene.pose_plan.count),
@@ -88,7 +89,9 @@ void AddRunCommand(CLI::App& app) {
       "off, and compare with the exact truth: a Table 2-style table, dX and dE before/after (eq. 13-14), "
       "report.json and a Figure 5-style plot.");
   cmd->add_option("--scene", a->scene_file, "Scene file (YAML); its platform is the ground truth");
-  cmd->add_option("--out", a->out, "Output folder (default ./sgcal-run; replaced when the run completes)");
+  cmd->add_option("--out", a->out, "Output folder (default ./sgcal-run; replaced when the run completes if it is an "
+                  "earlier `sgcal run` output; another non-empty folder is refused unless --force)");
+  cmd->add_flag("--force", a->force, "Write into an existing folder that is not an earlier `sgcal run` output");
   cmd->add_option("--seed", a->seed, "Seed for poses, a priori model and all noise (default: the scene's)");
   cmd->add_option("--expect", a->expect,
                   "Baseline report.json: exit 1 when a figure (dX, dE, each parameter's error, legs measured) is worse "

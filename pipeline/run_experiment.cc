@@ -96,6 +96,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   d.shots = o.shots;
   d.threads = o.threads;
   d.encoder_noise_m = o.encoder_noise_m;
+  d.output = OutputOptions{"--out", "render", false, {}};  // inside the run's own (staged) folder
   auto t0 = std::chrono::steady_clock::now();
   r.rendered = WriteDataset(scene, d, File(out_dir, "dataset"), FrameProgress("rendered"));
   r.render_s = Seconds(t0);

@@ -5,9 +5,12 @@
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "io/json_file.h"
 #include "pipeline/cli_options.h"
-#include "pipeline/output_dir.h"
+#include "io/output_dir.h"
+#include "pipeline/plot.h"
 #include "pipeline/simulation_study.h"
 #include "scenes/default_scene.h"
 #include "scenes/errors.h"
@@ -21,6 +24,7 @@ struct SimulateArgs {
       methods = "paper";
   std::optional<std::uint64_t> seed;
   int trials = 100, threads = 2;
+  bool force = false;
 };
 
 void RunSimulate(const SimulateArgs& a) {
@@ -32,10 +36,14 @@ void RunSimulate(const SimulateArgs& a) {
   o.simulation.threads = a.threads;
   o.simulation.calibration.axis_point = ParseAxisPoint(a.axis_point);
   if (std::string e = o.Validate(); !e.empty()) throw InputError("simulate: " + e);
-  StagedOutputDir out(a.out);
+  if (!a.save_observations.empty() &&
+      (PathContains(a.out, a.save_observations) || PathContains(a.save_observations, a.out)))
+    throw InputError(fmt::format("--save-observations {}: expected a folder apart from --out {}", a.save_observations, a.out));
+  StagedOutputDir out(a.out, OutputOptions{"--out", "simulate", a.force, {a.scene_file}});
   std::optional<StagedOutputDir> obs_out;
   if (!a.save_observations.empty()) {
-    obs_out.emplace(a.save_observations, "--save-observations");
+    obs_out.emplace(a.save_observations,
+                    OutputOptions{"--save-observations", "simulate --save-observations", a.force, {a.scene_file}});
     o.observations_dir = obs_out->path().string();
   }
   const SimulationStudyResult r = RunSimulationStudy(scene, a.seed.value_or(scene.seed), o);
@@ -71,7 +79,9 @@ void AddSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_option("--save-observations", a->save_observations,
                   "Folder for each trial's injected observations, true and a priori scenes (READING/trial_NNN/)");
-  cmd->add_option("--out", a->out, "Output folder (simulation.json, figure5.png)")->required();
+  cmd->add_option("--out", a->out, "Output folder (simulation.json, figure5.png); replaced when it is an earlier "
+                  "`sgcal simulate` output, refused when it is another non-empty folder (unless --force)")->required();
+  cmd->add_flag("--force", a->force, "Write into existing folders that are not earlier outputs of this command");
   cmd->callback([a] { RunSimulate(*a); });
 }
 

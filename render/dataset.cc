@@ -1,6 +1,5 @@
 #include "render/dataset.h"
 
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -15,6 +14,7 @@
 #include "io/dataset_file.h"
 #include "io/image_io.h"
 #include "io/json_file.h"
+#include "io/output_dir.h"
 #include "render/sensor_model.h"
 #include "scenes/errors.h"
 #include "scenes/kinematics.h"
@@ -45,17 +45,6 @@ nlohmann::json SensorToJson(const SensorOptions& s) {
           {"noise", s.noise}};
 }
 
-// Removes a folder tree on scope exit unless released.
-struct StagingGuard {
-  fs::path path;
-  bool keep = false;
-  ~StagingGuard() {
-    if (!keep) {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  }
-};
 
 }  // namespace
 
@@ -81,22 +70,9 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   const std::string invalid = options.Validate();
   if (!invalid.empty()) throw InputError("render options: " + invalid);
   const auto t0 = std::chrono::steady_clock::now();
-  const fs::path out = fs::absolute(fs::path(out_dir)).lexically_normal();
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-    throw InputError(fmt::format("--out {}: exists and is not a folder", out_dir));
-  if (fs::exists(out, ec) && !fs::is_empty(out, ec) && !fs::exists(out / "manifest.json", ec))
-    throw InputError(fmt::format("--out {}: a non-empty folder that is not an sgcal dataset (no manifest.json); "
-                                 "refusing to replace it",
-                                 out_dir));
-  const fs::path parent = out.parent_path();
-  if (!fs::is_directory(parent, ec))
-    throw InputError(fmt::format("--out {}: the parent folder {} does not exist", out_dir, parent.string()));
-  StagingGuard staging{parent / fmt::format(".{}.sgcal-staging-{}", out.filename().string(), getpid())};
-  fs::remove_all(staging.path, ec);
-  if (!fs::create_directories(staging.path / "truth", ec) || ec)
-    throw InputError(fmt::format("--out {}: cannot write in {} ({})", out_dir, parent.string(),
-                                 ec ? ec.message() : "permission denied"));
+  StagedOutputDir staged(out_dir, options.output);
+  const fs::path root_dir = staged.path();
+  fs::create_directories(root_dir / "truth");
 
   // Resolve everything that can fail on input before the first frame.
   const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, scene.seed);
@@ -105,10 +81,10 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   const bool sensor = !flat && scene.sensor.enabled;
   const std::string ext = options.image_format == "png" ? ".png" : ".tif";
   for (const Camera& cam : scene.cameras) {
-    fs::create_directories(staging.path / "images" / cam.name);
-    if (options.render.depth) fs::create_directories(staging.path / "depth" / cam.name);
-    if (options.render.masks) fs::create_directories(staging.path / "masks" / cam.name);
-    if (options.exr) fs::create_directories(staging.path / "exr" / cam.name);
+    fs::create_directories(root_dir / "images" / cam.name);
+    if (options.render.depth) fs::create_directories(root_dir / "depth" / cam.name);
+    if (options.render.masks) fs::create_directories(root_dir / "masks" / cam.name);
+    if (options.exr) fs::create_directories(root_dir / "exr" / cam.name);
   }
 
   DatasetSummary summary;
@@ -190,7 +166,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
         manifest.frames.push_back(entry);
         const std::uint64_t frame_key = (static_cast<std::uint64_t>(c) << 40) ^ (static_cast<std::uint64_t>(k) << 20) ^
                                         static_cast<std::uint64_t>(shot);
-        const fs::path root = staging.path;
+        const fs::path root = root_dir;
         auto job = [=, &scene, &options, image = (shot + 1 == options.shots ? std::move(image) : image)]() {
           std::vector<std::uint16_t> values;
           int stored_bits = 16;
@@ -227,19 +203,10 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
     }
   }
   drain(0);
-  WriteTextFileAtomic((staging.path / "scene.yaml").string(), SceneToYaml(scene));
-  WriteTextFileAtomic((staging.path / "manifest.json").string(), DatasetManifestJson(manifest).dump(2) + "\n");
+  WriteTextFileAtomic((root_dir / "scene.yaml").string(), SceneToYaml(scene));
+  WriteTextFileAtomic((root_dir / "manifest.json").string(), DatasetManifestJson(manifest).dump(2) + "\n");
 
-  // Swap the complete dataset in.
-  const fs::path old = parent / fmt::format(".{}.sgcal-old-{}", out.filename().string(), getpid());
-  if (fs::exists(out, ec)) {
-    fs::rename(out, old, ec);
-    if (ec) throw RunError(fmt::format("--out {}: cannot replace the old dataset ({})", out_dir, ec.message()));
-  }
-  fs::rename(staging.path, out, ec);
-  if (ec) throw RunError(fmt::format("--out {}: cannot move the dataset into place ({})", out_dir, ec.message()));
-  staging.keep = true;
-  fs::remove_all(old, ec);
+  staged.Commit();  // the complete dataset, or nothing
   summary.frames = done;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

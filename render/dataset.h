@@ -5,13 +5,16 @@
 //
 // Nothing half-written: everything goes to a staging folder beside OUT,
 // which replaces OUT only when the whole dataset is complete (a failed run
-// leaves OUT as it was). Every file inside is itself written atomically.
+// leaves OUT as it was); a folder that is not an earlier `sgcal render`
+// output is not replaced (io/output_dir.h). Every file inside is itself
+// written atomically.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <string>
 
+#include "io/output_dir.h"
 #include "render/renderer.h"
 
 namespace sgcal {
@@ -23,6 +26,7 @@ struct DatasetOptions {
   bool exr = false;              // also the linear luminance as 32-bit float EXR
   int threads = 2;               // sensor + encoding workers; the bytes do not depend on it
   double encoder_noise_m = 0.0;  // encoder readings = true + uniform noise in [-e, e]
+  OutputOptions output{"--out", "render", false, {}};  // the output folder's rules (io/output_dir.h)
   std::string Validate() const;  // empty when usable
 };
 

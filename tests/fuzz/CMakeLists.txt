@@ -14,7 +14,15 @@ set(SGCAL_FUZZ_TARGETS scene_yaml observations dataset image)
 set(SGCAL_FUZZ_LIBS_scene_yaml sgcal_scenes)
 set(SGCAL_FUZZ_LIBS_observations sgcal_io)
 set(SGCAL_FUZZ_LIBS_dataset sgcal_io)
-set(SGCAL_FUZZ_LIBS_image sgcal_io)
+# The image target sets an OpenImageIO attribute itself (image_fuzz.cc); like
+# io/, through pkg-config (Debian 12's CMake package for it is broken).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SGCAL_FUZZ_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+set(SGCAL_FUZZ_LIBS_image sgcal_io PkgConfig::SGCAL_FUZZ_OIIO)
+# Leaks inside third-party libraries that sgcal cannot fix (README.md); used by
+# run_fuzzer.sh and by the replay tests (which LeakSanitizer checks in a
+# SGCAL_SANITIZE build).
+set(SGCAL_FUZZ_LSAN_SUPP ${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp)
 
 set(SGCAL_FUZZ_ENABLED OFF)
 if(SGCAL_BUILD_FUZZERS)
@@ -46,7 +54,8 @@ foreach(name IN LISTS SGCAL_FUZZ_TARGETS)
   target_link_libraries(${name}_fuzz_replay PRIVATE ${SGCAL_FUZZ_LIBS_${name}})
   add_test(NAME fuzz.replay.${name}
            COMMAND ${name}_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
-  set_tests_properties(fuzz.replay.${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+  set_tests_properties(fuzz.replay.${name} PROPERTIES TIMEOUT 120 LABELS fuzz
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${SGCAL_FUZZ_LSAN_SUPP}")
 
   if(SGCAL_FUZZ_ENABLED)
     add_executable(${name}_fuzzer ${name}_fuzz.cc)
@@ -54,6 +63,7 @@ foreach(name IN LISTS SGCAL_FUZZ_TARGETS)
     target_compile_options(${name}_fuzzer PRIVATE
       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     target_link_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_compile_definitions(${name}_fuzzer PRIVATE SGCAL_LIBFUZZER=1)
     target_link_libraries(${name}_fuzzer PRIVATE ${SGCAL_FUZZ_LIBS_${name}})
   endif()
 endforeach()

@@ -18,5 +18,6 @@ fuzzer=$build/bin/${name}_fuzzer
 work=$build/fuzz-work/$name
 mkdir -p "$work/corpus" "$work/artifacts"
 cp -n "$here/corpus/$name"/* "$work/corpus/" 2>/dev/null || true
+export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 "$fuzzer" -runs="$runs" -max_len="${max_len[$name]}" -rss_limit_mb=2048 -timeout=10 \
   -print_final_stats=1 -artifact_prefix="$work/artifacts/" "$@" "$work/corpus" 2>&1 | tee "$work/log.txt"

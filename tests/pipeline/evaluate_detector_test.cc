@@ -23,6 +23,7 @@ TEST(EvaluateDetectorTest, ErrorsScaleWithNoiseAndRespectTheBound) {
   o.detectors = {DetectorKind::kDevernayTls, DetectorKind::kModelStep};
   o.shots = 4;
   o.samples_per_pixel = 4;
+  fs::create_directories(dir);  // the command stages it; the library writes into an existing folder
   const EvaluateDetectorSummary s = EvaluateDetectors("", o, dir.string());
   EXPECT_TRUE(fs::exists(dir / "detector_evaluation.csv"));
   EXPECT_TRUE(fs::exists(dir / "detector_evaluation.json"));
