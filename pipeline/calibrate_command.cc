@@ -78,12 +78,12 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_option("--loss", a->loss, "Robust loss for eq. 9 and 11: none (default), huber or cauchy")
       ->check(CLI::IsMember({"none", "huber", "cauchy"}));
   cmd->add_option("--loss-scale-um", a->loss_scale_um, "Where the robust loss bends, in micrometres (default 100)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-3, 1e6));
   cmd->add_option("--max-iterations", a->max_iterations, "Solver iteration limit per start (default 500)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--outlier-threshold", a->outlier_threshold,
                   "Eq. 6: axes farther than this many sigmas from the joint centre are reported and left out (default 5, 0 keeps all)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_flag("--full-report", a->full_report, "Print every step's full report on stderr");
   cmd->callback([a] { RunCalibrate(*a); });
 }

@@ -1,6 +1,9 @@
 #include "pipeline/cli.h"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -28,6 +31,43 @@
 #endif
 
 namespace sgcal {
+
+namespace {
+
+// Checks every option of a type gets, whatever the sub-command: numbers must
+// be finite (CLI11 reads "nan" and "inf", and its ranges let NaN through), and
+// unsigned ones (seeds) must be written as such and fit in 64 bits (CLI11
+// would read -1 as 2^64 - 1).
+void AddTypeChecks(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) AddTypeChecks(*sub);
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type.rfind("FLOAT", 0) == 0) {
+      o->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            errno = 0;
+            const double d = std::strtod(v.c_str(), &end);
+            if (end == v.c_str() || *end != '\0' || !std::isfinite(d) || errno == ERANGE)
+              return "expected a finite number, got '" + v + "'";
+            return std::string();
+          },
+          "FINITE"));
+    } else if (type.rfind("UINT", 0) == 0) {
+      o->check(CLI::Validator(
+          [](std::string& v) {
+            const bool digits = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            if (digits) std::strtoull(v.c_str(), nullptr, 10);
+            if (!digits || errno == ERANGE) return "expected an integer in 0..18446744073709551615, got '" + v + "'";
+            return std::string();
+          },
+          "UINT64"));
+    }
+  }
+}
+
+}  // namespace
 
 int RunCli(int argc, char** argv) {
   CLI::App app{
@@ -57,6 +97,7 @@ int RunCli(int argc, char** argv) {
 #endif
   AddCompareCommand(app);
   AddSimulateCommand(app);
+  AddTypeChecks(app);
 
   try {
     app.parse(argc, argv);

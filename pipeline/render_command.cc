@@ -86,7 +86,7 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um,
                   "Uniform noise on the encoder readings, half-width in micrometres (default 0)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(CLI::Range(0.0, 9999.0));
   cmd->callback([a] { RunRender(*a); });
 }
 

@@ -98,7 +98,7 @@ void AddRunCommand(CLI::App& app) {
                   "beyond the tolerance");
   cmd->add_option("--expect-tolerance", a->expect_tolerance,
                   "Relative tolerance for --expect (default 0.10, plus 1 um / 1 urad)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--methods", a->methods,
                   "Calibration methods, comma-separated; the first is the report's (default ml,paper)")
       ->check([](const std::string& v) {
@@ -116,9 +116,9 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));
   cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 12: the run stays under 60 s on 2 cores; dX 0.042 mm, 0.031 mm at 16)")->check(CLI::Range(1, 4096));
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 9999.0));
   cmd->add_option("--accuracy-poses", a->accuracy_poses, "Random poses for dX, dE (default 10)")->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", a->threads, "Worker threads (default 2); results do not depend on it")->check(CLI::Range(1, 64));
   cmd->add_flag("--overlays", a->overlays, "Also write Figure 4-style overlays into OUT/overlays");

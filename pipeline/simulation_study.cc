@@ -36,8 +36,7 @@ json ReadingJson(const ReadingSummary& r) {
           {"trials_ok", r.trials_ok},
           {"trials_failed", r.trials_failed},
           {"accuracy_failed_trials", r.accuracy_failed},
-          {"failures", r.failures},
-          {"seconds", r.seconds}};
+          {"failures", r.failures}};  // no timings: the same seed gives the same bytes (they go to stdout)
 }
 
 // Mean |gain - paper gain| over the x and y components (Table 2's well-determined ones).

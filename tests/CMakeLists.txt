@@ -122,6 +122,13 @@ if(SGCAL_BUILD_RENDER)
            ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_determinism)
 endif()
 
+# kill -9 at seeded moments during render, detect, simulate and run, then the same command again: the same bytes
+# as an uninterrupted run and nothing stray (about 2 min; not under the sanitizers, where it would take 10).
+if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
+  add_test(NAME cli.kill_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume 7)
+endif()
+
 # The check itself fails on a tree that breaks the rule (vision/ including render/).
 add_test(NAME layers.includes_catches_a_violation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad)
 set_tests_properties(layers.includes_catches_a_violation PROPERTIES WILL_FAIL TRUE)

@@ -23,7 +23,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -93,11 +92,7 @@ void FixPngCrcs(std::uint8_t* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool configured = OIIO::attribute("try_all_readers", 0);
   (void)configured;
-  static const bool skip_known = [] {
-    const char* env = std::getenv("SGCAL_FUZZ_SKIP_KNOWN");
-    return env != nullptr && std::string(env) == "1";
-  }();
-  if (skip_known && HugeTruncatedPngChunk(data, size)) return 0;
+  if (sgcal::fuzz::SkipKnownFindings() && HugeTruncatedPngChunk(data, size)) return 0;
   static const sgcal::fuzz::TempDir dir("image");
   static const std::string png = dir.File("input.png"), tif = dir.File("input.tif");
   const std::string& path = IsTiff(data, size) ? tif : png;
