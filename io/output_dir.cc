@@ -98,6 +98,8 @@ StagedOutputDir::StagedOutputDir(const std::string& out_dir, const OutputOptions
   for (const std::string& in : options_.inputs)
     if (!in.empty() && PathContains(out_, in))
       throw InputError(fmt::format("{} {}: would replace the input {}; choose another folder", opt, out_dir, in));
+  if (PathContains(out_, fs::current_path(ec)))
+    throw InputError(fmt::format("{} {}: is the current folder or contains it; choose a folder to write into", opt, out_dir));
   if (fs::exists(out_, ec)) {
     if (!fs::is_directory(out_, ec))
       throw InputError(fmt::format("{} {}: exists and is not a folder", opt, out_dir));

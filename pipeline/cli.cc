@@ -99,6 +99,20 @@ int RunCli(int argc, char** argv) {
   AddSimulateCommand(app);
   AddTypeChecks(app);
 
+  // The first word that is not a top-level flag must be a sub-command: say which it is not.
+  int word = 1;
+  while (word < argc && argv[word][0] == '-') ++word;
+  std::string names;
+  bool known = false;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+    known = known || (word < argc && sub->get_name() == argv[word]);
+  }
+  if (word < argc && !known) {
+    std::fprintf(stderr, "sgcal: error: unknown sub-command '%s' (expected one of: %s; see sgcal --help)\n", argv[word],
+                 names.c_str());
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "pipeline/cli_options.h"
 #include "pipeline/import_dataset.h"
 #include "pipeline/log.h"
@@ -32,6 +34,9 @@ void RunImport(const ImportArgs& a) {
     for (const Camera& c : scene->cameras) o.placements.push_back(c.name);
   if (o.placements.empty())
     throw InputError("--placements: expected the camera name of each placement (or --scene, whose cameras name them)");
+  for (const std::string& p : o.placements)
+    if (const std::string bad = PortableNameProblem(p); !bad.empty())
+      throw InputError(fmt::format("--placements: expected {}, got {}", kPortableNameRule, bad));
   if (scene)
     for (const std::string& p : o.placements) {
       bool found = false;

@@ -42,6 +42,9 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 }
 
 std::vector<CsvRow> ReadEncoderCsv(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: cannot open (expected a CSV of encoder readings)", path));
+  if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: not a regular file (expected a CSV of encoder readings)", path));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open (expected a CSV of encoder readings)", path));
   std::string line;
@@ -135,7 +138,7 @@ PinholeIntrinsics ReadOpenCvCamera(const std::string& path) {
   try {
     fsr.open(path, cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: not a cv::FileStorage YAML/JSON file ({})", path, e.msg));
+    throw InputError(fmt::format("{}: not a cv::FileStorage YAML/JSON file ({})", path, e.err));
   }
   if (!fsr.isOpened()) throw InputError(fmt::format("{}: not a cv::FileStorage YAML/JSON file", path));
   cv::Mat K, d;
@@ -146,7 +149,7 @@ PinholeIntrinsics ReadOpenCvCamera(const std::string& path) {
     if (!fsr["image_width"].empty()) fsr["image_width"] >> width;
     if (!fsr["image_height"].empty()) fsr["image_height"] >> height;
   } catch (const cv::Exception& e) {
-    throw InputError(fmt::format("{}: unreadable camera fields ({})", path, e.msg));
+    throw InputError(fmt::format("{}: unreadable camera fields ({})", path, e.err));
   }
   if (K.empty() || K.rows != 3 || K.cols != 3)
     throw InputError(path, "camera_matrix", "a 3x3 matrix", K.empty() ? "nothing" : fmt::format("{}x{}", K.rows, K.cols));
@@ -182,9 +185,9 @@ ImportSummary ImportDataset(const ImportOptions& o, const Scene* scene, const st
   if (std::string e = o.Validate(); !e.empty()) throw InputError("import: " + e);
   if (!fs::is_directory(o.images_dir))
     throw InputError(fmt::format("--images {}: expected a folder of images", o.images_dir));
+  const std::vector<CsvRow> rows = ReadEncoderCsv(o.encoders_csv);
   ImportSummary summary;
   summary.intrinsics = ReadOpenCvCamera(o.camera_file);
-  const std::vector<CsvRow> rows = ReadEncoderCsv(o.encoders_csv);
   const fs::path out(out_dir);
   DatasetManifest manifest;
   manifest.scene = "scene.yaml";

@@ -7,9 +7,18 @@
 
 namespace sgcal {
 
+namespace {
+
+// What was found, as a message shows it: at most 200 characters.
+std::string Cut(const std::string& s) {
+  return s.size() <= 200 ? s : s.substr(0, 160) + fmt::format("... ({} characters)", s.size());
+}
+
+}  // namespace
+
 InputError::InputError(const std::string& file, const std::string& field,
                        const std::string& expected, const std::string& got)
-    : std::runtime_error(file + ": field '" + field + "': expected " + expected + ", got " + got) {}
+    : std::runtime_error(Cut(file) + ": field '" + Cut(field) + "': expected " + expected + ", got " + Cut(got)) {}
 
 void CheckFailed(const char* condition, const char* file, int line, const std::string& message) {
   std::fprintf(stderr, "sgcal: internal check failed at %s:%d: %s: %s\n", file, line, condition,
