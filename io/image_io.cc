@@ -1,6 +1,8 @@
 #include "io/image_io.h"
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -87,14 +89,44 @@ void WriteFloatExr(const std::string& path, int width, int height, const std::ve
 
 namespace {
 
+// A PNG's chunk structure, before libpng sees it: every chunk length must fit
+// in what is left of the file (libpng would otherwise allocate what a corrupt
+// length claims, up to 2 GB for a file of a few bytes).
+void CheckPngChunks(const std::string& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char sig[8] = {};
+  in.read(reinterpret_cast<char*>(sig), 8);
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (in.gcount() != 8 || std::memcmp(sig, kPng, 8) != 0) return;  // not a PNG: OpenImageIO decides
+  std::uintmax_t pos = 8;
+  for (int chunks = 0; chunks < 1000000; ++chunks) {
+    unsigned char head[8] = {};
+    in.read(reinterpret_cast<char*>(head), 8);
+    if (in.gcount() != 8) throw InputError(fmt::format("{}: truncated or corrupt image (PNG without IEND)", path));
+    const std::uintmax_t length = (std::uintmax_t{head[0]} << 24) | (std::uintmax_t{head[1]} << 16) |
+                                  (std::uintmax_t{head[2]} << 8) | std::uintmax_t{head[3]};
+    pos += 8;
+    if (length > 0x7fffffffu || length + 4 > file_size - std::min(pos, file_size))
+      throw InputError(fmt::format("{}: truncated or corrupt image (a PNG chunk of {} bytes at byte {} runs past the "
+                                   "end of the file)",
+                                   path, length, pos - 8));
+    if (std::memcmp(head + 4, "IEND", 4) == 0) return;
+    pos += length + 4;
+    in.seekg(static_cast<std::streamoff>(pos));
+  }
+  throw InputError(fmt::format("{}: corrupt image (more than a million PNG chunks)", path));
+}
+
 // An image file that is a regular file, and a header whose size sgcal accepts
 // (docs/limits.md), before any pixel is read.
 std::unique_ptr<oiio::ImageInput> OpenImage(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(fmt::format("{}: cannot read the image (no such file)", path));
   if (!fs::is_regular_file(path, ec)) throw InputError(fmt::format("{}: not a regular file (expected an image)", path));
-  if (fs::file_size(path, ec) > kMaxImageFileBytes)
+  const std::uintmax_t file_size = fs::file_size(path, ec);
+  if (file_size > kMaxImageFileBytes)
     throw InputError(fmt::format("{}: more than {} bytes (docs/limits.md)", path, kMaxImageFileBytes));
+  CheckPngChunks(path, file_size);
   auto in = oiio::ImageInput::open(path);
   if (!in) throw InputError(fmt::format("{}: cannot read the image ({})", path, oiio::geterror()));
   const oiio::ImageSpec& spec = in->spec();

@@ -53,7 +53,8 @@ nlohmann::json ReadJsonFile(const std::string& path, const std::string& format) 
   } catch (const json::exception& e) {  // syntax errors, and numbers out of range (1e999)
     throw InputError(fmt::format("{}: not valid JSON: {}", path, e.what()));
   }
-  if (!format.empty() && (!j.is_object() || j.value("format", "") != format))
+  if (!format.empty() && (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+                          j["format"].get_ref<const std::string&>() != format))
     throw InputError(path, "format", "\"" + format + "\"",
                      j.is_object() && j.contains("format") ? ShortJson(j["format"]) : "nothing");
   return j;
@@ -84,7 +85,7 @@ std::string ShortJson(const json& value, size_t max_chars) {
   } else if (value.is_object()) {
     return value.empty() ? "{}" : fmt::format("an object with {} keys", value.size());
   } else if (value.is_string() && value.get_ref<const std::string&>().size() > max_chars) {
-    return json(value.get_ref<const std::string&>().substr(0, max_chars)).dump() + "...";
+    return json(value.get_ref<const std::string&>().substr(0, max_chars)).dump(-1, ' ', false, json::error_handler_t::replace) + "...";
   }
   std::string s = value.dump(-1, ' ', false, json::error_handler_t::replace);
   return s.size() > max_chars ? s.substr(0, max_chars > 3 ? max_chars - 3 : 0) + "..." : s;

@@ -313,8 +313,24 @@ void CheckSceneNesting(const std::string& text, const std::string& source_name) 
 
 }  // namespace
 
+namespace {
+
+Scene ParseCheckedSceneYaml(const std::string& text, const std::string& source_name);
+
+}  // namespace
+
 Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
   CheckSceneNesting(text, source_name);
+  try {
+    return ParseCheckedSceneYaml(text, source_name);
+  } catch (const YAML::Exception& e) {  // a conversion yaml-cpp refuses where a field reader did not expect one
+    throw InputError(fmt::format("{}: line {}: not a valid scene: {}", source_name, e.mark.line + 1, e.msg));
+  }
+}
+
+namespace {
+
+Scene ParseCheckedSceneYaml(const std::string& text, const std::string& source_name) {
   const YamlField root = YamlField::Parse(text, source_name);
   root.RequireMap({"format", "version", "name", "seed", "platform", "cameras", "lights", "materials", "poses", "sensor"});
   if (root["format"].String() != kFormat) root["format"].Fail(std::string("'") + kFormat + "'");
@@ -347,6 +363,8 @@ Scene ParseSceneYaml(const std::string& text, const std::string& source_name) {
   }
   return scene;
 }
+
+}  // namespace
 
 Scene LoadSceneFile(const std::string& path) {
   std::error_code ec;

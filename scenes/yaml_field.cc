@@ -168,7 +168,12 @@ void YamlField::RequireMap(std::initializer_list<const char*> allowed) const {
   if (!node_.IsDefined() || !node_.IsMap()) Fail("a map");
   std::set<std::string> seen;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) {
+      const YAML::Mark m = kv.first.Mark();
+      throw InputError(fmt::format("{}: field '{}' (line {}): expected keys that are words, got a list or map as a key",
+                                   file_, path_.empty() ? "(document)" : path_, m.line + 1));
+    }
+    const std::string key = kv.first.Scalar();
     // yaml-cpp keeps the first of two equal keys: a silent edit lost. Refuse it.
     if (!seen.insert(key).second) {
       const YAML::Mark m = kv.first.Mark();
