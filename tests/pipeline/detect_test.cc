@@ -115,7 +115,7 @@ TEST_F(DetectTest, BadInputNamesTheFileAndField) {
   {  // a truncated image
     const fs::path ds = Copy("truncated");
     fs::resize_file(ds / "images/cam1/p000_s0.png", 100);
-    expect_error(ds, "p000_s0.png: cannot read the image");
+    expect_error(ds, "p000_s0.png: truncated or corrupt image");
   }
   {  // an image of the wrong size
     const fs::path ds = Copy("wrong_size");
