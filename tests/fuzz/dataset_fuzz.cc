@@ -2,8 +2,7 @@
 // written to DIR/manifest.json and read with ReadDatasetManifest(DIR), then
 // the same file is read as a frame JSON ("sgcal-truth" / "sgcal-frame") with
 // ReadFrameInfo. Bad input must end in InputError or RunError; anything else
-// escaping is a finding. With SGCAL_FUZZ_SKIP_KNOWN=1 the known, still open
-// findings (json_known.h) are skipped.
+// escaping is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -11,7 +10,6 @@
 #include "io/dataset_file.h"
 #include "scenes/errors.h"
 #include "tests/fuzz/fuzz_util.h"
-#include "tests/fuzz/json_known.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const sgcal::fuzz::TempDir dir("dataset");
@@ -22,16 +20,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)manifest;
   } catch (const sgcal::InputError&) {
   } catch (const sgcal::RunError&) {
-  } catch (const nlohmann::json::type_error& e) {
-    if (!sgcal::fuzz::SkipKnownFindings() || !sgcal::fuzz::IsKnownJsonFinding(e, data, size)) throw;
   }
   try {
     const sgcal::FrameInfo frame = sgcal::ReadFrameInfo(path);
     (void)frame;
   } catch (const sgcal::InputError&) {
   } catch (const sgcal::RunError&) {
-  } catch (const nlohmann::json::type_error& e) {
-    if (!sgcal::fuzz::SkipKnownFindings() || !sgcal::fuzz::IsKnownJsonFinding(e, data, size)) throw;
   }
   return 0;
 }

@@ -44,18 +44,6 @@ class TempDir {
   std::string path_;
 };
 
-// True when SGCAL_FUZZ_SKIP_KNOWN=1 is in the environment: the targets then
-// skip the known, still open findings listed in README.md, so that a long run
-// can go on to new ones (the reproducers in crashes/ keep the known ones
-// failing in the replay tests until they are fixed).
-inline bool SkipKnownFindings() {
-  static const bool skip = [] {
-    const char* env = std::getenv("SGCAL_FUZZ_SKIP_KNOWN");
-    return env != nullptr && std::string(env) == "1";
-  }();
-  return skip;
-}
-
 // Replaces `path` with exactly `size` bytes; aborts when it cannot (a broken
 // harness, not a finding in the reader).
 inline void WriteFileOrDie(const std::string& path, const std::uint8_t* data, std::size_t size) {

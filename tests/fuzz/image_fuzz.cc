@@ -10,13 +10,6 @@
 // means to run); the target turns that off ("try_all_readers" = 0, see
 // README.md), so a non-PNG input ends in the PNG reader's error.
 //
-// Known finding, still open (README.md): a PNG chunk whose declared length is
-// far beyond the end of the file makes libpng allocate and zero that many bytes
-// (up to 2 GiB) before it finds the file short. With SGCAL_FUZZ_SKIP_KNOWN=1 in
-// the environment the target skips such inputs (a declared chunk over 16 MiB
-// that the file does not hold), so that a run can go on to other findings; the
-// reproducer is crashes/image/png_chunk_length_2gb_alloc.png.
-//
 // In the libFuzzer build (SGCAL_LIBFUZZER) a custom mutator rewrites the CRCs
 // of PNG chunks after most mutations: libpng rejects a chunk whose CRC does not
 // match, so without it nearly every mutation of a header would stop there.
@@ -38,6 +31,7 @@ bool IsTiff(const std::uint8_t* data, std::size_t size) {
   return size >= 4 && (std::memcmp(data, "II*\0", 4) == 0 || std::memcmp(data, "MM\0*", 4) == 0);
 }
 
+#ifdef SGCAL_LIBFUZZER
 constexpr std::uint8_t kPngMagic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
 bool IsPng(const std::uint8_t* data, std::size_t size) { return size >= 8 && std::memcmp(data, kPngMagic, 8) == 0; }
@@ -46,18 +40,6 @@ std::uint32_t Be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
 }
 
-// The known finding above: the first chunk that the file does not hold declares more than 16 MiB.
-bool HugeTruncatedPngChunk(const std::uint8_t* data, std::size_t size) {
-  if (!IsPng(data, size)) return false;
-  for (std::size_t pos = 8; pos + 8 <= size;) {
-    const std::size_t length = Be32(data + pos);
-    if (length > size - pos - 8) return length > (std::size_t{1} << 24);
-    pos += 12 + length;
-  }
-  return false;
-}
-
-#ifdef SGCAL_LIBFUZZER
 std::uint32_t Crc32(const std::uint8_t* p, std::size_t n) {
   static const std::array<std::uint32_t, 256> table = [] {
     std::array<std::uint32_t, 256> t{};
@@ -92,7 +74,6 @@ void FixPngCrcs(std::uint8_t* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const bool configured = OIIO::attribute("try_all_readers", 0);
   (void)configured;
-  if (sgcal::fuzz::SkipKnownFindings() && HugeTruncatedPngChunk(data, size)) return 0;
   static const sgcal::fuzz::TempDir dir("image");
   static const std::string png = dir.File("input.png"), tif = dir.File("input.tif");
   const std::string& path = IsTiff(data, size) ? tif : png;

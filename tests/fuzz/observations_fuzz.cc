@@ -1,8 +1,6 @@
 // Fuzz target: observations files (io/observations.h, "sgcal-observations").
 // The input bytes are written to a file and read with LoadObservations. Bad
 // input must end in InputError or RunError; anything else escaping is a finding.
-// With SGCAL_FUZZ_SKIP_KNOWN=1 the known, still open findings (json_known.h)
-// are skipped.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -10,7 +8,6 @@
 #include "io/observations.h"
 #include "scenes/errors.h"
 #include "tests/fuzz/fuzz_util.h"
-#include "tests/fuzz/json_known.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const sgcal::fuzz::TempDir dir("observations");
@@ -21,8 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)set;
   } catch (const sgcal::InputError&) {
   } catch (const sgcal::RunError&) {
-  } catch (const nlohmann::json::type_error& e) {
-    if (!sgcal::fuzz::SkipKnownFindings() || !sgcal::fuzz::IsKnownJsonFinding(e, data, size)) throw;
   }
   return 0;
 }
