@@ -94,8 +94,10 @@ void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene
       throw InputError(file, fp + ".camera",
                        fmt::format("'{}' (placement {} of scene '{}')", cam.name, fr.camera_placement, scene.name),
                        "'" + fr.camera + "'");
+    CheckEncoderReadings(fr.encoder_readings_m, scene.platform, file, fp + ".encoder_readings");
   }
 }
+
 
 std::vector<PlacementMeasurements> LoadMeasurements(const std::string& file, const Scene& scene, AxisPoint axis_point) {
   const ObservationSet set = LoadObservations(file);

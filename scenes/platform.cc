@@ -124,4 +124,17 @@ Platform Platform::Create(const PlatformSpec& spec) {
   return Platform(spec);
 }
 
+void CheckEncoderReadings(const PerLeg<double>& q, const Platform& platform, const std::string& file,
+                          const std::string& field) {
+  // The a priori stroke is known to a few millimetres; a reading far outside it is a unit or file error.
+  const double stroke = platform.q_max_m() - platform.q_min_m();
+  const double lo = platform.q_min_m() - 0.25 * stroke, hi = platform.q_max_m() + 0.25 * stroke;
+  for (size_t j = 0; j < 6; ++j)
+    if (!(q[j] >= lo && q[j] <= hi))
+      throw InputError(file, fmt::format("{}[{}]", field, j),
+                       fmt::format("a reading within the stroke [{:.4g}, {:.4g}] m (25 % margin: [{:.4g}, {:.4g}] m)",
+                                   platform.q_min_m(), platform.q_max_m(), lo, hi),
+                       fmt::format("{:.6g} m", q[j]));
+}
+
 }  // namespace sgcal

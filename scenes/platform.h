@@ -101,4 +101,10 @@ class Platform {
   double effector_scale_m_ = 1.0;
 };
 
+// Encoder readings against the platform's stroke: each within it, with a
+// margin of 25 % of the stroke each side (the a priori model is known to a
+// few millimetres). InputError naming the file and `field` otherwise.
+void CheckEncoderReadings(const PerLeg<double>& encoder_readings_m, const Platform& platform, const std::string& file,
+                          const std::string& field);
+
 }  // namespace sgcal

@@ -129,7 +129,7 @@ if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
            ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume 7)
 endif()
 
-# The catalogue of bad inputs (tests/bad_inputs/catalogue.tsv, 213 cases): exit code, message, inputs unchanged,
+# The catalogue of bad inputs (tests/bad_inputs/catalogue.tsv, 215 cases): exit code, message, inputs unchanged,
 # nothing written outside each case's folder (about 2.5 min; not under the sanitizers).
 if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
   add_test(NAME cli.bad_input_catalogue COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.py

@@ -31,6 +31,7 @@ FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry,
   FrameInput in;
   const std::string frame_path = manifest.Path(entry.frame);
   in.info = ReadFrameInfo(frame_path);
+  CheckEncoderReadings(in.info.encoder_readings_m, scene.platform, frame_path, "encoder_readings");
   const Camera* nominal = nullptr;
   for (const Camera& c : scene.cameras)
     if (c.name == in.info.camera_name) nominal = &c;
