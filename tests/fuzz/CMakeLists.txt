@@ -53,7 +53,8 @@ foreach(name IN LISTS SGCAL_FUZZ_TARGETS)
   sgcal_target_defaults(${name}_fuzz_replay)
   target_link_libraries(${name}_fuzz_replay PRIVATE ${SGCAL_FUZZ_LIBS_${name}})
   add_test(NAME fuzz.replay.${name}
-           COMMAND ${name}_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
+           COMMAND ${name}_fuzz_replay $<$<BOOL:${SGCAL_SANITIZE}>:-timeout=60> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
   set_tests_properties(fuzz.replay.${name} PROPERTIES TIMEOUT 120 LABELS fuzz
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${SGCAL_FUZZ_LSAN_SUPP}")
 
