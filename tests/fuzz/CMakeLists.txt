@@ -48,12 +48,16 @@ if(SGCAL_FUZZ_ENABLED)
   endforeach()
 endif()
 
+set(SGCAL_REPLAY_FLAGS "")
+if(SGCAL_SANITIZE)
+  set(SGCAL_REPLAY_FLAGS -timeout=60)  # sanitized builds run each input several times slower
+endif()
 foreach(name IN LISTS SGCAL_FUZZ_TARGETS)
   add_executable(${name}_fuzz_replay ${name}_fuzz.cc replay_main.cc)
   sgcal_target_defaults(${name}_fuzz_replay)
   target_link_libraries(${name}_fuzz_replay PRIVATE ${SGCAL_FUZZ_LIBS_${name}})
   add_test(NAME fuzz.replay.${name}
-           COMMAND ${name}_fuzz_replay $<$<BOOL:${SGCAL_SANITIZE}>:-timeout=60> ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+           COMMAND ${name}_fuzz_replay ${SGCAL_REPLAY_FLAGS} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
                    ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${name})
   set_tests_properties(fuzz.replay.${name} PROPERTIES TIMEOUT 120 LABELS fuzz
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${SGCAL_FUZZ_LSAN_SUPP}")
