@@ -137,6 +137,13 @@ std::unique_ptr<oiio::ImageInput> OpenImage(const std::string& path) {
                                  "got {}x{}x{} px, {} channels",
                                  path, kMaxImageSide, kMaxImageSide, kMaxImagePixels / 1000000, spec.width, spec.height,
                                  spec.depth, spec.nchannels));
+  // A header that promises far more pixels than the file can code: OpenImageIO
+  // would decode a cut-short TIFF as black, 123 Mpx from 196 bytes (fuzz
+  // finding tiff_strips_past_eof_read_as_black_123mpx.tif).
+  if (pixels > kMaxImagePixelsPerFileByte * file_size + (1u << 20))
+    throw InputError(fmt::format("{}: field 'size': the header declares {}x{} px in a file of {} bytes; expected at "
+                                 "most {} px per byte (no lossless coding packs more): the file is cut short or corrupt",
+                                 path, spec.width, spec.height, file_size, kMaxImagePixelsPerFileByte));
   return in;
 }
 

@@ -34,6 +34,9 @@ void WriteFloatExr(const std::string& path, int width, int height, const std::ve
 inline constexpr int kMaxImageSide = 32768;                      // px
 inline constexpr std::uint64_t kMaxImagePixels = 150'000'000;    // 150 Mpx
 inline constexpr std::uint64_t kMaxImageFileBytes = 2ull << 30;  // 2 GiB
+// Above 1 Mpx, at most this many pixels per byte of file: deflate packs at
+// most ~1032 bytes, LZW ~2730 bytes into one, so a real image is far below it.
+inline constexpr std::uint64_t kMaxImagePixelsPerFileByte = 4096;
 
 // Reads an 8- or 16-bit image as grey levels: one channel as it is, a colour
 // image (3 or 4 channels, alpha ignored) as its luma 0.299 R + 0.587 G +

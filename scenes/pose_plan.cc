@@ -11,7 +11,40 @@ namespace sgcal {
 namespace {
 constexpr std::uint64_t kExtremeStream = 0x45585452454d4500ULL;  // "EXTREME"
 constexpr std::uint64_t kRandomStream = 0x52414e444f4d0000ULL;   // "RANDOM"
+
+// Fails fast, with the acceptance rate, when a sampled plan would need more
+// draws in all than MaxTotalPoseAttempts(count): checked after every pose
+// once kMinAttemptsForRate draws give a rate worth projecting from.
+class AttemptBudget {
+ public:
+  AttemptBudget(const char* plan_name, int count, const char* advice)
+      : plan_name_(plan_name), count_(count), budget_(MaxTotalPoseAttempts(count)), advice_(advice) {}
+
+  void Count() { ++attempts_; }
+
+  void AfterPose(int found) const {
+    if (found >= count_) return;
+    const bool over = attempts_ > budget_;
+    const double projected = found > 0 ? static_cast<double>(attempts_) / found * count_ : 0.0;
+    if (!over && !(attempts_ >= kMinAttemptsForRate && projected > budget_)) return;
+    throw RunError(fmt::format(
+        "pose plan {}: {} of {} poses found in {} draws (1 draw in {:.0f} accepted); the plan would need about "
+        "{:.0f} draws, over the budget of {} for {} poses (docs/limits.md): {}",
+        plan_name_, found, count_, attempts_, found > 0 ? static_cast<double>(attempts_) / found : 0.0,
+        projected, budget_, count_, advice_));
+  }
+
+ private:
+  static constexpr std::int64_t kMinAttemptsForRate = 10000;
+  const char* plan_name_;
+  int count_;
+  std::int64_t budget_;
+  const char* advice_;
+  std::int64_t attempts_ = 0;
+};
 }  // namespace
+
+std::int64_t MaxTotalPoseAttempts(int count) { return 200000 + 10 * static_cast<std::int64_t>(count); }
 
 std::string WorkspaceViolation(const Platform& platform, const Iso3& T, const WorkspaceLimits& limits) {
   const PoseCheck check = CheckPose(platform, T, limits.stroke_margin_m);
@@ -72,9 +105,12 @@ std::vector<Iso3> ResolvePosePlan(const Platform& platform, const PosePlan& plan
       const double stroke = platform.q_max_m() - platform.q_min_m();
       const double margin = plan.workspace.stroke_margin_m;
       const double band = plan.band_fraction * (stroke - 2.0 * margin);
+      AttemptBudget budget("extreme_leg_lengths", plan.count,
+                           "widen band_fraction or the joint limits, lower min_rcond, or ask for fewer poses");
       for (int k = 0; k < plan.count; ++k) {
         bool found = false;
         for (int attempt = 0; attempt < plan.max_attempts_per_pose && !found; ++attempt) {
+          budget.Count();
           Rng rng(seed, kExtremeStream ^ Mix64(static_cast<std::uint64_t>(k) * 1000003ULL +
                                                static_cast<std::uint64_t>(attempt)));
           PerLeg<double> q{};
@@ -93,20 +129,26 @@ std::vector<Iso3> ResolvePosePlan(const Platform& platform, const PosePlan& plan
           throw RunError(fmt::format("pose plan extreme_leg_lengths: no reachable pose with extreme leg lengths "
                                      "found for pose {} in {} attempts (widen band_fraction or the joint limits)",
                                      k + 1, plan.max_attempts_per_pose));
+        budget.AfterPose(k + 1);
       }
       break;
     }
     case PosePlan::Kind::kRandomWorkspace: {
+      AttemptBudget budget("random_workspace", plan.count,
+                           "shrink the ranges, lower min_rcond, or ask for fewer poses");
       for (int k = 0; k < plan.count; ++k) {
         std::optional<Iso3> T;
-        for (int attempt = 0; attempt < plan.max_attempts_per_pose && !T; ++attempt)
+        for (int attempt = 0; attempt < plan.max_attempts_per_pose && !T; ++attempt) {
+          budget.Count();
           T = SampleWorkspacePose(platform, plan, seed,
                                   static_cast<std::uint64_t>(k) * 1000003ULL + static_cast<std::uint64_t>(attempt));
+        }
         if (!T)
           throw RunError(fmt::format("pose plan random_workspace: no pose inside the workspace found for pose {} "
                                      "in {} attempts (shrink the ranges)",
                                      k + 1, plan.max_attempts_per_pose));
         poses.push_back(*T);
+        budget.AfterPose(k + 1);
       }
       break;
     }

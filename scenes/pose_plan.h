@@ -53,10 +53,16 @@ struct PosePlan {
 
 const char* ToString(PosePlan::Kind kind);
 
+// The most draws a sampled plan of `count` poses may make in all (200,000 +
+// 10 per pose, docs/limits.md): bounds planning to seconds whatever the scene.
+std::int64_t MaxTotalPoseAttempts(int count);
+
 // The plan's poses, deterministic in (platform, plan, seed). Throws InputError
 // naming the pose ("poses.list[3]") when an explicit pose is outside the
 // workspace or its readings have no solution, and RunError when sampling
-// cannot find enough poses.
+// cannot find enough poses: a pose not found in max_attempts_per_pose draws,
+// or a plan projected (from the acceptance rate so far) or found to need more
+// than MaxTotalPoseAttempts(count) draws.
 std::vector<Iso3> ResolvePosePlan(const Platform& platform, const PosePlan& plan, std::uint64_t seed);
 
 // One random pose in the workspace box of `plan` (used by the sampler and tests).

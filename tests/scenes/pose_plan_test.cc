@@ -80,5 +80,32 @@ TEST(PosePlanTest, ImpossiblePlanIsARunErrorNotAHang) {
   EXPECT_THROW(ResolvePosePlan(scene.platform, plan, 1), RunError);
 }
 
+// The fuzz finding tests/fuzz/crashes/scene_yaml/pose_plan_slow_min_rcond.yaml:
+// about 1 extreme-length pose in 7,500 passes min_rcond 0.095, so 100 poses
+// would take ~750,000 draws (20 s). The plan fails fast, quoting the rate,
+// after far fewer draws than the budget.
+TEST(PosePlanTest, PlanThatWouldExceedTheDrawBudgetFailsFastWithTheRate) {
+  const Scene scene = DefaultScene();
+  PosePlan plan = scene.pose_plan;
+  plan.count = 100;
+  plan.workspace.stroke_margin_m = 0.001;
+  plan.workspace.min_rcond = 0.095;
+  plan.max_attempts_per_pose = 100000;
+  try {
+    ResolvePosePlan(scene.platform, plan, scene.seed);
+    FAIL() << "expected a RunError";
+  } catch (const RunError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("of 100 poses found in"), std::string::npos) << what;
+    EXPECT_NE(what.find("accepted"), std::string::npos) << what;
+    EXPECT_NE(what.find("min_rcond"), std::string::npos) << what;
+    const size_t at = what.find("found in ") + 9;
+    const long draws = std::stol(what.substr(at));
+    EXPECT_GE(draws, 10000);                                // a rate worth projecting from
+    EXPECT_LT(draws, MaxTotalPoseAttempts(plan.count) / 4);  // ... long before the budget
+  }
+  EXPECT_EQ(MaxTotalPoseAttempts(100), 201000);
+}
+
 }  // namespace
 }  // namespace sgcal
