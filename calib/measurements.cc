@@ -99,10 +99,12 @@ void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene
 }
 
 
-std::vector<PlacementMeasurements> LoadMeasurements(const std::string& file, const Scene& scene, AxisPoint axis_point) {
+std::vector<PlacementMeasurements> LoadMeasurements(const std::string& file, const Scene& scene, AxisPoint axis_point,
+                                                    const std::string& name_in_messages) {
   const ObservationSet set = LoadObservations(file);
-  CheckObservationsAgainstScene(set, scene, file);
-  return GroupByPose(set, axis_point, file);
+  const std::string& name = name_in_messages.empty() ? file : name_in_messages;
+  CheckObservationsAgainstScene(set, scene, name);
+  return GroupByPose(set, axis_point, name);
 }
 
 }  // namespace sgcal

@@ -54,8 +54,9 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
 void CheckObservationsAgainstScene(const ObservationSet& set, const Scene& scene, const std::string& file);
 
 // Loads an observations file, checks it against the scene and groups it per
-// pose (shots averaged).
+// pose (shots averaged). Messages name the file `name_in_messages` (default
+// observations_file), e.g. its final path when it is read from a staging folder.
 std::vector<PlacementMeasurements> LoadMeasurements(const std::string& observations_file, const Scene& a_priori_scene,
-                                                    AxisPoint axis_point);
+                                                    AxisPoint axis_point, const std::string& name_in_messages = "");
 
 }  // namespace sgcal

@@ -1,20 +1,45 @@
 #include "pipeline/log.h"
 
+#include "scenes/errors.h"
+
 #include <unistd.h>
 
 #include <atomic>
 #include <algorithm>
 #include <cstdio>
+#include <mutex>
 
 namespace sgcal {
 namespace {
 std::atomic<int> g_level{static_cast<int>(LogLevel::kInfo)};
+std::mutex g_capture_mutex;
+std::vector<std::string>* g_capture = nullptr;  // guarded by g_capture_mutex
+}  // namespace
+
+LogCapture::LogCapture() {
+  std::lock_guard<std::mutex> lock(g_capture_mutex);
+  SGCAL_CHECK(g_capture == nullptr, "one LogCapture at a time");
+  g_capture = &lines_;
+}
+
+LogCapture::~LogCapture() {
+  std::lock_guard<std::mutex> lock(g_capture_mutex);
+  g_capture = nullptr;
+}
+
+std::vector<std::string> LogCapture::lines() const {
+  std::lock_guard<std::mutex> lock(g_capture_mutex);
+  return lines_;
 }
 
 void SetLogLevel(LogLevel level) { g_level = static_cast<int>(level); }
 LogLevel GetLogLevel() { return static_cast<LogLevel>(g_level.load()); }
 
 void LogLine(LogLevel level, const std::string& line) {
+  {
+    std::lock_guard<std::mutex> lock(g_capture_mutex);
+    if (g_capture != nullptr && level != LogLevel::kDebug) g_capture->push_back(line);
+  }
   if (static_cast<int>(level) > g_level.load()) return;
   std::fprintf(stderr, "sgcal: %s\n", line.c_str());
 }

@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -22,6 +23,20 @@ template <typename... Args>
 void LogDebug(fmt::format_string<Args...> f, Args&&... args) {
   LogLine(LogLevel::kDebug, fmt::format(f, std::forward<Args>(args)...));
 }
+
+// While one lives, every info-level line logged (whatever the log level) is
+// also kept, e.g. for the failure.txt of a run that failed (run_command.cc).
+class LogCapture {
+ public:
+  LogCapture();
+  ~LogCapture();
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  std::vector<std::string> lines() const;
+
+ private:
+  std::vector<std::string> lines_;
+};
 
 // A progress callback (done, total) that rewrites one stderr line
 // "sgcal: <verb> done/total frames" at the info level; on a terminal only, so

@@ -6,8 +6,10 @@
 #include <string>
 
 #include "pipeline/log.h"
+#include "render/contrast_check.h"
 #include "render/dataset.h"
 #include "scenes/default_scene.h"
+#include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
 
 namespace sgcal {
@@ -47,6 +49,13 @@ void RunRender(const RenderArgs& a) {
   o.output = OutputOptions{"--out", "render", a.force, {a.scene_file}};
   LogInfo("rendering scene '{}' ({} cameras, pose plan {}, seed {}) into {}", scene.name, scene.cameras.size(),
           ToString(scene.pose_plan.kind), scene.seed, a.out);
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("render options: " + e);
+  if (o.render.shading == Shading::kPhotoreal) {  // fail fast: no leg out of the noise on some camera
+    ContrastCheckOptions check;
+    check.backend = o.render.backend;
+    check.scene_file = a.scene_file;
+    for (const std::string& w : CheckOutlineContrast(scene, check).warnings) LogInfo("warning: {}", w);
+  }
   const DatasetSummary s = WriteDataset(scene, o, a.out, FrameProgress("rendered"));
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
 }

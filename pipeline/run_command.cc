@@ -1,6 +1,7 @@
 #include "pipeline/run_command.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 #include "pipeline/cli_options.h"
 #include "pipeline/log.h"
 #include "pipeline/plot.h"
+#include "io/json_file.h"
 #include "io/output_dir.h"
 #include "pipeline/run_experiment.h"
 #include "scenes/default_scene.h"
@@ -50,6 +52,7 @@ void RunRun(const RunArgs& a) {
   o.perturbation_m = a.perturbation_mm * 1e-3;
   o.encoder_noise_m = a.encoder_noise_um * 1e-6;
   o.overlays = a.overlays;
+  o.scene_file = a.scene_file;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
 
   StagedOutputDir out(a.out, OutputOptions{"--out", "run", a.force, {a.scene_file, a.expect}});
@@ -57,7 +60,24 @@ void RunRun(const RunArgs& a) {
           scene.cameras.size(), scene.pose_plan.kind == PosePlan::Kind::kExplicit ? scene.pose_plan.poses.size()
                                                                                    : static_cast<size_t>(scene.pose_plan.count),
           a.shots, out.final_path().string());
-  const RunExperimentResult r = RunExperiment(scene, o, out.path().string());
+  RunExperimentResult r;
+  {
+    LogCapture log;
+    try {
+      r = RunExperiment(scene, o, out.path().string(), out.final_path().string());
+    } catch (const std::runtime_error& e) {
+      // A run that fails after rendering keeps what it made, to look at. Its
+      // inputs were checked before: what fails now is the run (exit 1).
+      if (!std::filesystem::exists(out.path() / "dataset" / "manifest.json")) throw;
+      std::string text = fmt::format("sgcal run failed: {}\n\nlog:\n", e.what());
+      for (const std::string& line : log.lines()) text += line + "\n";
+      WriteTextFileAtomic(out.file("failure.txt"), text);
+      out.Commit();
+      throw RunError(fmt::format("{}\nwhat the run made before it failed is kept in {} (failure.txt with this message "
+                                 "and the log; dataset/, a_priori.yaml and whatever later step finished)",
+                                 e.what(), out.final_path().string()));
+    }
+  }
   const RunMethodResult& first = r.methods.front();
   std::printf("method %s:\n%s", ToString(first.calibration.method),
               Table2Text(r.ground_truth, first.calibration.initial, first.calibration.identified).c_str());

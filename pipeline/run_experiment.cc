@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "calib/calibration_report.h"
 #include "calib/evaluation.h"
@@ -11,6 +12,8 @@
 #include "io/dataset_file.h"
 #include "io/json_file.h"
 #include "pipeline/log.h"
+#include "render/contrast_check.h"
+#include "scenes/kinematics.h"
 #include "scenes/errors.h"
 #include "scenes/perturbation.h"
 #include "scenes/random.h"
@@ -31,16 +34,6 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 
 std::string File(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
 
-// The a priori model: the truth's 30 parameters + uniform noise (seeded by the scene).
-Scene DrawAPriori(const Scene& scene, const RunExperimentOptions& o) {
-  PerturbationOptions perturbation;
-  perturbation.size_m = o.perturbation_m;
-  Scene a_priori = scene;
-  a_priori.platform = PerturbPlatform(scene.platform, CounterHash(scene.seed, kAprioriStream, 0), perturbation);
-  a_priori.name = scene.name + "-a-priori";
-  return a_priori;
-}
-
 // One method's part of the report: parameters, accuracy and the calibration file's content.
 json MethodJson(const IdentificationParameters& gt, const RunMethodResult& m) {
   json j = {{"method", ToString(m.calibration.method)},
@@ -52,6 +45,37 @@ json MethodJson(const IdentificationParameters& gt, const RunMethodResult& m) {
 }
 
 }  // namespace
+
+// The a priori model: the truth's 30 parameters + uniform noise (seeded by the scene).
+Scene DrawAPriori(const Scene& scene, const RunExperimentOptions& o) {
+  PerturbationOptions perturbation;
+  perturbation.size_m = o.perturbation_m;
+  Scene a_priori = scene;
+  try {
+    a_priori.platform = PerturbPlatform(scene.platform, CounterHash(scene.seed, kAprioriStream, 0), perturbation);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--perturbation-mm {}: the a priori model drawn with it is not a usable platform ({})",
+                                 o.perturbation_m * 1e3, e.what()));
+  }
+  a_priori.name = scene.name + "-a-priori";
+  return a_priori;
+}
+
+std::string APrioriForwardKinematicsProblem(const Scene& truth, const Platform& a_priori) {
+  const std::vector<Iso3> poses = ResolvePosePlan(truth.platform, truth.pose_plan, truth.seed);
+  ForwardKinematicsOptions fk;
+  fk.check_joint_limits = false;  // as vision/prediction.cc
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const PerLeg<double> q = InverseKinematics(truth.platform, poses[k]).encoder_m;
+    Iso3 T;
+    const ForwardKinematicsSummary s = ForwardKinematics(a_priori, q, a_priori.T_base_effector_home(), fk, &T);
+    if (!s.ok())
+      return fmt::format("the a priori model has no forward kinematics solution at planned pose {} of {} "
+                         "(readings [{:.6f}] m): {}",
+                         k, poses.size(), fmt::join(q, ", "), s.BriefReport());
+  }
+  return "";
+}
 
 std::string RunExperimentOptions::Validate() const {
   if (methods.empty()) return "methods: expected at least one";
@@ -83,11 +107,23 @@ std::string RunExperimentResult::BriefReport() const {
   return s;
 }
 
-RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& o, const std::string& out_dir) {
+RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& o, const std::string& out_dir,
+                                  const std::string& out_dir_in_messages) {
   if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
   const auto t_start = std::chrono::steady_clock::now();
   RunExperimentResult r;
   const Scene a_priori = DrawAPriori(scene, o);
+
+  // 0. Fail fast on what would doom the run, before minutes of rendering.
+  if (std::string why = APrioriForwardKinematicsProblem(scene, a_priori.platform); !why.empty())
+    throw RunError(fmt::format("run: before rendering: {}; the detector could not predict the legs there (a "
+                               "smaller --perturbation-mm, or a plan that stays farther from the workspace's edge)",
+                               why));
+  if (o.shading == Shading::kPhotoreal) {
+    ContrastCheckOptions check;
+    check.scene_file = o.scene_file;
+    for (const std::string& w : CheckOutlineContrast(scene, check).warnings) LogInfo("warning: {}", w);
+  }
 
   // 1. Render the truth.
   DatasetOptions d;
@@ -130,14 +166,17 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}}};
   t0 = std::chrono::steady_clock::now();
   const std::string observations = File(out_dir, "observations.json");
-  const std::vector<PlacementMeasurements> measurements = LoadMeasurements(observations, a_priori, o.axis_point);
+  const std::string observations_name =
+      File(out_dir_in_messages.empty() ? out_dir : out_dir_in_messages, "observations.json");
+  const std::vector<PlacementMeasurements> measurements =
+      LoadMeasurements(observations, a_priori, o.axis_point, observations_name);
   json per_method = json::object();
   for (size_t mi = 0; mi < o.methods.size(); ++mi) {
     CalibrationOptions co;
     co.method = o.methods[mi];
     co.axis_point = o.axis_point;
     RunMethodResult m;
-    m.calibration = Calibrate(measurements, a_priori.platform, co, observations);
+    m.calibration = Calibrate(measurements, a_priori.platform, co, observations_name);
     LogDebug("{}", m.calibration.FullReport());
     m.before = EvaluateAccuracy(r.ground_truth, m.calibration.initial, scene.platform, readings);
     m.after = EvaluateAccuracy(r.ground_truth, m.calibration.identified, scene.platform, readings);

@@ -41,6 +41,7 @@ struct RunExperimentOptions {
   double perturbation_m = 2e-3;
   double encoder_noise_m = 3e-6;
   bool overlays = false;  // Figure 4-style overlays into out_dir/overlays
+  std::string scene_file;  // for messages only: where `scene` came from (empty: built in)
   std::string Validate() const;
 };
 
@@ -59,8 +60,24 @@ struct RunExperimentResult {
   std::string BriefReport() const;  // dX, dE before -> after per method, legs measured, timings
 };
 
+// The a priori model that RunExperiment detects with: the truth's parameters
+// plus the seeded uniform perturbation of `options`.
+Scene DrawAPriori(const Scene& scene, const RunExperimentOptions& options);
+
+// Empty when the a priori model's forward kinematics (as the detector runs
+// it, vision/prediction.h) converges at the readings of every planned pose of
+// `truth`; else which pose fails and why.
+std::string APrioriForwardKinematicsProblem(const Scene& truth, const Platform& a_priori);
+
 // Runs the experiment on `scene` (its seed drives everything) into out_dir.
+// Before rendering, it fails fast on what would doom it: RunError when the a
+// priori model's forward kinematics fails at a planned pose, InputError when
+// on some camera no observed leg stands out of the sensor noise (photoreal,
+// render/contrast_check.h; a warning on stderr for each leg under 5x).
 // InputError for bad options, RunError when a step cannot succeed.
-RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& options, const std::string& out_dir);
+// Messages name files under `out_dir_in_messages` (default out_dir): the
+// final folder when out_dir is its staging folder.
+RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions& options, const std::string& out_dir,
+                                  const std::string& out_dir_in_messages = "");
 
 }  // namespace sgcal

@@ -1,4 +1,5 @@
 add_library(sgcal_render
+  contrast_check.cc
   dataset.cc
   distortion.cc
   gl_api.cc

@@ -66,21 +66,34 @@ std::vector<Camera> CameraRing(const Platform& platform, const PinholeIntrinsics
   return cameras;
 }
 
+double LightScale(const Platform& platform) {
+  double r = 0.0;
+  for (int j = 0; j < 6; ++j) r = std::max(r, platform.A_in_base(j).head<2>().norm());
+  return r / 0.200;  // deltalab's base joint circle
+}
+
+std::vector<Light> DefaultLights(double scale) {
+  SGCAL_CHECK(scale > 0.0 && std::isfinite(scale), "light scale must be positive");
+  const double s = scale;
+  std::vector<Light> lights;
+  lights.push_back(Light{.type = Light::Type::kPoint, .position_in_base = s * Vec3(0.6, -0.4, 1.2),
+                         .direction_in_base = {0, 0, -1}, .width_m = 0, .height_m = 0,
+                         .color_rgb = {1.0, 0.97, 0.92}, .intensity = 4.0 * s * s});
+  lights.push_back(Light{.type = Light::Type::kArea, .position_in_base = s * Vec3(-0.5, 0.5, 1.5),
+                         .direction_in_base = {0.3, -0.3, -1.0}, .width_m = 0.6 * s, .height_m = 0.6 * s,
+                         .color_rgb = {0.9, 0.95, 1.0}, .intensity = 6.0});
+  lights.push_back(Light{.type = Light::Type::kEnvironment, .position_in_base = {0, 0, 0},
+                         .direction_in_base = {0, 0, -1}, .width_m = 0, .height_m = 0,
+                         .color_rgb = {1.0, 1.0, 1.0}, .intensity = 1.0});
+  return lights;
+}
+
 Scene DefaultScene() {
   Platform platform = Platform::Create(DeltalabPlatformSpec());
   const PinholeIntrinsics intrinsics = PinholeIntrinsics::FromFocalLength(6.0, 4.65, 1024, 768);
   std::vector<Camera> cameras = CameraRing(platform, intrinsics, 3, 0.0, 0.75, 0.20, Vec3(0.0, 0.0, 0.15), 4);
 
-  std::vector<Light> lights;
-  lights.push_back(Light{.type = Light::Type::kPoint, .position_in_base = {0.6, -0.4, 1.2},
-                         .direction_in_base = {0, 0, -1}, .width_m = 0, .height_m = 0,
-                         .color_rgb = {1.0, 0.97, 0.92}, .intensity = 4.0});
-  lights.push_back(Light{.type = Light::Type::kArea, .position_in_base = {-0.5, 0.5, 1.5},
-                         .direction_in_base = {0.3, -0.3, -1.0}, .width_m = 0.6, .height_m = 0.6,
-                         .color_rgb = {0.9, 0.95, 1.0}, .intensity = 6.0});
-  lights.push_back(Light{.type = Light::Type::kEnvironment, .position_in_base = {0, 0, 0},
-                         .direction_in_base = {0, 0, -1}, .width_m = 0, .height_m = 0,
-                         .color_rgb = {1.0, 1.0, 1.0}, .intensity = 1.0});
+  const std::vector<Light> lights = DefaultLights(1.0);
 
   std::map<std::string, Material> materials = {
       {"leg_body", {.base_color_rgb = {0.80, 0.80, 0.82}, .metallic = 0.9, .roughness = 0.35, .texture = "brushed"}},

@@ -23,6 +23,15 @@ inline constexpr const char* kDefaultSceneName = "deltalab";
 PlatformSpec DeltalabPlatformSpec();
 Scene DefaultScene();
 
+// deltalab's three lights (a point light, an area light, the environment) for
+// a platform `scale` times its size: positions and area-light sizes times
+// scale, point intensity times scale^2, so the irradiance on the legs stays
+// the same. A scene file without a `lights` key gets
+// DefaultLights(LightScale(platform)).
+std::vector<Light> DefaultLights(double scale);
+// The platform's base joint circle (largest |A_j| in the base plane) over deltalab's 0.200 m.
+double LightScale(const Platform& platform);
+
 // The paper's set-up (section 4.1): `count` cameras evenly spaced in azimuth
 // (starting at azimuth_start_rad), each at `distance_m` from the vertical axis
 // and `height_m` above the base, aimed at `target_in_base`, each measuring the

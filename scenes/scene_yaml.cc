@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "scenes/default_scene.h"
 #include "scenes/errors.h"
 #include "scenes/yaml_field.h"
 
@@ -342,7 +343,8 @@ Scene ParseCheckedSceneYaml(const std::string& text, const std::string& source_n
   const size_t n_cameras = root["cameras"].ListSize();
   for (size_t i = 0; i < n_cameras; ++i) cameras.push_back(ReadCamera(root["cameras"][i]));
   std::vector<Light> lights;
-  if (root.has("lights"))
+  if (!root.has("lights")) lights = DefaultLights(LightScale(platform));
+  else
     for (size_t i = 0, n = root["lights"].ListSize(); i < n; ++i) lights.push_back(ReadLight(root["lights"][i]));
   std::map<std::string, Material> materials;
   if (root.has("materials")) {

@@ -24,9 +24,9 @@ sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/p
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
-    render/distortion_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
+    render/contrast_check_test.cc render/distortion_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
   list(APPEND PIPELINE_TEST_SOURCES pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
-       pipeline/import_test.cc pipeline/leg_detector_test.cc)
+       pipeline/import_test.cc pipeline/leg_detector_test.cc pipeline/run_experiment_test.cc)
 endif()
 sgcal_part_tests(pipeline LIBS sgcal_pipeline SOURCES ${PIPELINE_TEST_SOURCES})
 
@@ -118,6 +118,10 @@ if(SGCAL_BUILD_RENDER)
   add_test(NAME cli.detect_model_free_accuracy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/model_free_check.py
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json 0.8)
   set_tests_properties(cli.detect_model_free_accuracy PROPERTIES DEPENDS cli.detect_model_free)
+  # Fail fast, fail useful: no light and an a priori model without FK at a planned pose refused before
+  # rendering; a run that fails after rendering keeps what it made (dataset/, failure.txt with the log).
+  add_test(NAME cli.run_fail_fast COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fail_fast.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_fail_fast)
   add_test(NAME cli.run_determinism COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_determinism.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/run_determinism)
 endif()

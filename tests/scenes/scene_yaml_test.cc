@@ -1,5 +1,7 @@
 #include "scenes/scene_yaml.h"
 
+#include "scenes/default_scene.h"
+
 #include <cctype>
 #include <fstream>
 #include <sstream>
@@ -182,6 +184,28 @@ TEST(SceneYamlTest, NoCamerasIsRefused) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Without a `lights` key a scene gets deltalab's lights scaled to its
+// platform; `lights: []` is no light at all (render and run then refuse it).
+TEST(SceneYamlTest, NoLightsKeyGivesDefaultLightsScaledToThePlatform) {
+  std::string text = ReadFile(testing::SourcePath("examples/deltalab.yaml"));
+  const size_t from = text.find("\nlights:"), to = text.find("\nmaterials:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  std::string scaled = text.substr(0, from) + text.substr(to);
+  const size_t r = scaled.find("radius_m: 0.200");
+  ASSERT_NE(r, std::string::npos);
+  scaled.replace(r, 15, "radius_m: 0.300");  // base joints on a 0.3 m circle: scale 1.5
+  const Scene s = ParseSceneYaml(scaled, "nolights.yaml");
+  const std::vector<Light> expected = DefaultLights(1.5);
+  ASSERT_EQ(s.lights.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR((s.lights[i].position_in_base - expected[i].position_in_base).norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR(s.lights[i].intensity, expected[i].intensity, 1e-12) << i;
+  }
+  const Scene none = ParseSceneYaml(text.substr(0, from) + "\nlights: []" + text.substr(to), "none.yaml");
+  EXPECT_TRUE(none.lights.empty());
 }
 
 TEST(SceneYamlTest, MissingFileIsAnInputError) {

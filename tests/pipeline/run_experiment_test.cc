@@ -1,0 +1,53 @@
+// RunExperiment's checks before rendering: an a priori model whose forward
+// kinematics fails at a planned pose is found in milliseconds, not after the
+// render.
+#include "pipeline/run_experiment.h"
+
+#include <gtest/gtest.h>
+
+#include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/platform.h"
+
+namespace sgcal {
+namespace {
+
+TEST(RunExperimentTest, APrioriForwardKinematicsIsCheckedAtEveryPlannedPose) {
+  const Scene scene = DefaultScene();
+  EXPECT_EQ(APrioriForwardKinematicsProblem(scene, scene.platform), "");
+  RunExperimentOptions o;  // the run's default 2 mm perturbation is fine on deltalab
+  EXPECT_EQ(APrioriForwardKinematicsProblem(scene, DrawAPriori(scene, o).platform), "");
+  // Encoder offsets 40 mm off, alternately short and long (the home pose
+  // stays inside the stroke): the extreme planned poses have no solution.
+  PlatformSpec spec = scene.platform.spec();
+  for (int j = 0; j < 6; ++j) spec.q0_m[static_cast<size_t>(j)] += j % 2 == 0 ? -0.04 : 0.04;
+  const Platform wrong = Platform::Create(spec);
+  const std::string why = APrioriForwardKinematicsProblem(scene, wrong);
+  EXPECT_NE(why.find("of 15"), std::string::npos) << why;
+  EXPECT_NE(why.find("no forward kinematics solution"), std::string::npos) << why;
+}
+
+TEST(RunExperimentTest, FailsBeforeRenderingWhenTheAPrioriModelCannotPredictTheLegs) {
+  const Scene scene = DefaultScene();
+  RunExperimentOptions o;
+  o.perturbation_m = 0.02;  // a priori parameters off by up to 20 mm
+  ASSERT_NE(APrioriForwardKinematicsProblem(scene, DrawAPriori(scene, o).platform), "");
+  try {
+    RunExperiment(scene, o, ::testing::TempDir() + "/never-written");
+    FAIL() << "expected a RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("before rendering"), std::string::npos) << e.what();
+  }
+  // Off by up to 60 mm, the model is not even a platform (its home pose leaves
+  // the stroke): a bad option, named.
+  o.perturbation_m = 0.06;
+  try {
+    DrawAPriori(scene, o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--perturbation-mm"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sgcal
