@@ -1,9 +1,13 @@
 #include "vision/leg_detector.h"
 
 #include <cmath>
+#include <deque>
+#include <memory>
+#include <mutex>
 
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "scenes/errors.h"
 
@@ -33,6 +37,47 @@ std::string DetectorOptions::Validate() const {
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
   return "";
+}
+
+namespace {
+
+struct UndistortMaps {
+  std::array<double, 9> key{};
+  cv::Mat map_x, map_y;
+};
+
+std::array<double, 9> IntrinsicsKey(const PinholeIntrinsics& k) {
+  return {static_cast<double>(k.width) * 1e5 + k.height, k.fx, k.fy, k.cx, k.cy, k.distortion[0], k.distortion[1],
+          k.distortion[2] * 1e3 + k.distortion[3], k.distortion[4]};
+}
+
+}  // namespace
+
+cv::Mat UndistortImage(const cv::Mat& image, const PinholeIntrinsics& k) {
+  // The maps depend only on the intrinsics: kept for the last few cameras.
+  static std::mutex mutex;
+  static std::deque<std::shared_ptr<const UndistortMaps>> cache;
+  const std::array<double, 9> key = IntrinsicsKey(k);
+  std::shared_ptr<const UndistortMaps> maps;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& m : cache)
+      if (m->key == key) maps = m;
+  }
+  if (!maps) {
+    auto m = std::make_shared<UndistortMaps>();
+    m->key = key;
+    const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+    const std::vector<double> D(k.distortion.begin(), k.distortion.end());
+    cv::initUndistortRectifyMap(K, D, cv::noArray(), K, cv::Size(k.width, k.height), CV_32FC1, m->map_x, m->map_y);
+    maps = m;
+    std::lock_guard<std::mutex> lock(mutex);
+    cache.push_back(maps);
+    if (cache.size() > 8) cache.pop_front();
+  }
+  cv::Mat out;
+  cv::remap(image, out, maps->map_x, maps->map_y, cv::INTER_CUBIC, cv::BORDER_REPLICATE);
+  return out;
 }
 
 namespace {
@@ -99,10 +144,14 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     for (size_t i = 0; i < edges.size(); ++i) edges[i].p_px = Vec2(ideal[i].x, ideal[i].y);
   }
   const double cos_max = std::cos(o.max_angle_deg * M_PI / 180.0);
-  // The step fit samples intensities in the image as it is (not undistorted): only without distortion.
-  const bool refine = o.kind == DetectorKind::kModelStep && !k.has_distortion();
+  // The step fit samples intensities along the ideal (pinhole) lines: with
+  // distortion, in the image undistorted to the same K.
+  const bool refine = o.kind == DetectorKind::kModelStep;
   cv::Mat grey;
-  if (refine) image.convertTo(grey, CV_32F);
+  if (refine) {
+    image.convertTo(grey, CV_32F);
+    if (k.has_distortion()) grey = UndistortImage(grey, k);
+  }
   const Eigen::Matrix3d Kt = k.K().transpose();
   std::vector<LegObservation> out;
   for (const PredictedLeg& leg : legs) {

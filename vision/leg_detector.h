@@ -9,7 +9,8 @@
 // prediction gives it), h_i = normalize(K^T l_i), and the axis follows from
 // eq. 4-5 (cylinder_axis.h). With lens distortion the edge points are
 // undistorted (cv::undistortPoints) before the band test and the fit, so lines
-// and predictions live in the ideal pinhole image.
+// and predictions live in the ideal pinhole image, and the model detector's
+// step fit samples the image undistorted to the same K (UndistortImage).
 #pragma once
 
 #include <array>
@@ -69,6 +70,11 @@ struct LegObservation {
   Eigen::Matrix<double, 6, 6> u_m_svd_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix3d m_ls_covariance = Eigen::Matrix3d::Zero();
 };
+
+// The image as an ideal pinhole camera with the same K would see it:
+// cv::initUndistortRectifyMap (maps cached for the last 8 intrinsics) and
+// cv::remap, bicubic, border replicated. CV_32F in, CV_32F out.
+cv::Mat UndistortImage(const cv::Mat& image, const PinholeIntrinsics& intrinsics);
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,
                                        const std::vector<PredictedLeg>& legs, double radius_m,

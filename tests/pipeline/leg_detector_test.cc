@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "render/distortion.h"
 #include "render/ground_truth.h"
 #include "render/renderer.h"
+#include "render/sensor_model.h"
 #include "scenes/kinematics.h"
 #include "tests/test_util.h"
 
@@ -152,6 +154,82 @@ TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
     EXPECT_GT(ru, 0.85);
     EXPECT_LT(ru, 2.3);
   }
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+struct OffsetStats {
+  int lines = 0;
+  double offset2 = 0.0;
+  double rms() const { return lines ? std::sqrt(offset2 / lines) : 0.0; }
+};
+
+// Photoreal, noisy images of camera 1 at three poses, through a lens without
+// and with distortion (k1 = -0.08, k2 = 0.01, as a real 6 mm lens): the model
+// detector's outlines against the analytic ideal lines.
+OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::kModelStep) {
+  Scene scene = DefaultScene();
+  Camera& cam = scene.cameras[0];
+  if (distorted) cam.intrinsics.distortion = {-0.08, 0.01, 0.0, 0.0, 0.0};
+  RenderOptions ro;
+  ro.samples_per_pixel = 16;
+  Renderer renderer(ro);
+  PosePlan plan = scene.pose_plan;
+  plan.count = 3;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, 9);
+  const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
+  OffsetStats s;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    RenderedImage img = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
+    std::vector<float> value = distorted ? Remap(remap, img.value, false) : img.value;
+    const SensorImage dn = ApplySensor(value, cam.intrinsics.width, cam.intrinsics.height, scene.sensor, 3, k);
+    cv::Mat grey;
+    cv::Mat(cam.intrinsics.height, cam.intrinsics.width, CV_16U, const_cast<std::uint16_t*>(dn.dn.data()))
+        .convertTo(grey, CV_32F);
+    const FrameTruth truth = ComputeFrameTruth(scene, 0, static_cast<int>(k), 0, poses[k],
+                                               InverseKinematics(scene.platform, poses[k]).encoder_m);
+    std::vector<PredictedLeg> predicted;
+    for (int leg : cam.observed_legs) {
+      const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
+      if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0)
+        predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+    }
+    DetectorOptions o;
+    o.kind = kind;
+    for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
+      if (obs.status != LegStatus::kOk) continue;
+      const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
+      for (size_t i = 0; i < 2; ++i) {
+        const auto& l = obs.lines[i].line;
+        for (double f : {0.25, 0.5, 0.75}) {
+          const Vec2 p = t.image.segments_px[i][0] + f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
+          const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
+          s.offset2 += offset * offset;
+          ++s.lines;
+        }
+      }
+    }
+  }
+  return s;
+}
+
+// Issue 11's target: with distortion within 1.2x of the same scene without.
+TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
+  const OffsetStats pinhole = PhotorealOffsets(false), lens = PhotorealOffsets(true);
+  // Without the step fit (what the model detector fell back to with distortion before).
+  const OffsetStats lens_edges = PhotorealOffsets(true, DetectorKind::kDevernayTls);
+  std::printf("[ figures  ] model detector, photoreal + sensor noise, camera 1, 3 poses: outline offset RMS %.4f px "
+              "(%d samples) without distortion, %.4f px (%d) with k1 = -0.08, k2 = 0.01: ratio %.2f; sub-pixel "
+              "edges alone with the lens: %.4f px\n",
+              pinhole.rms(), pinhole.lines, lens.rms(), lens.lines, lens.rms() / pinhole.rms(), lens_edges.rms());
+  EXPECT_LT(lens.rms(), lens_edges.rms());
+  ASSERT_GE(pinhole.lines, 3 * 2 * 3 * 3);  // at least 3 legs per pose found
+  ASSERT_GE(lens.lines, pinhole.lines - 6);
+  EXPECT_LE(lens.rms(), 1.2 * pinhole.rms());
 }
 
 }  // namespace
