@@ -32,16 +32,18 @@ nlohmann::json ParametersReportJson(const IdentificationParameters& gt, const Id
 }
 
 nlohmann::json AccuracyJson(const AccuracySummary& before, const AccuracySummary& after) {
+  // A model whose forward kinematics failed at every pose has no error to show: null, not 0.
+  auto value = [](const AccuracySummary& s, double v) { return s.poses > 0 ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"poses", after.poses},
           {"failed_poses", after.failed + before.failed},
-          {"position_error_before_m", before.mean_position_error_m},
-          {"position_error_after_m", after.mean_position_error_m},
-          {"orientation_error_before_rad", before.mean_orientation_error_rad},
-          {"orientation_error_after_rad", after.mean_orientation_error_rad},
-          {"max_position_error_before_m", before.max_position_error_m},
-          {"max_position_error_after_m", after.max_position_error_m},
-          {"max_orientation_error_before_rad", before.max_orientation_error_rad},
-          {"max_orientation_error_after_rad", after.max_orientation_error_rad}};
+          {"position_error_before_m", value(before, before.mean_position_error_m)},
+          {"position_error_after_m", value(after, after.mean_position_error_m)},
+          {"orientation_error_before_rad", value(before, before.mean_orientation_error_rad)},
+          {"orientation_error_after_rad", value(after, after.mean_orientation_error_rad)},
+          {"max_position_error_before_m", value(before, before.max_position_error_m)},
+          {"max_position_error_after_m", value(after, after.max_position_error_m)},
+          {"max_orientation_error_before_rad", value(before, before.max_orientation_error_rad)},
+          {"max_orientation_error_after_rad", value(after, after.max_orientation_error_rad)}};
 }
 
 nlohmann::json ParametersJson(const IdentificationParameters& p) {

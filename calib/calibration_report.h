@@ -20,7 +20,8 @@ std::string Table2Text(const IdentificationParameters& ground_truth, const Ident
 nlohmann::json ParametersReportJson(const IdentificationParameters& ground_truth, const IdentificationParameters& initial,
                                     const IdentificationParameters& identified);
 
-// {"poses", "position_error_before_m", "position_error_after_m", "orientation_error_before_rad", ...}
+// {"poses", "position_error_before_m", "position_error_after_m", "orientation_error_before_rad", ...};
+// the figures of a summary with no pose (forward kinematics failed at every one) are null.
 nlohmann::json AccuracyJson(const AccuracySummary& before, const AccuracySummary& after);
 
 // The 30 values as {"x_A2": v, ...}.

@@ -40,7 +40,6 @@ json MethodJson(const IdentificationParameters& gt, const RunMethodResult& m) {
             {"parameters", ParametersReportJson(gt, m.calibration.initial, m.calibration.identified)},
             {"accuracy", AccuracyJson(m.before, m.after)},
             {"calibration", CalibrationResultJson(m.calibration)}};
-  if (m.after.poses == 0) j["accuracy"]["position_error_after_m"] = j["accuracy"]["orientation_error_after_rad"] = nullptr;
   return j;
 }
 

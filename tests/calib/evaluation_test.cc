@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "calib/calibration_report.h"
 #include "scenes/perturbation.h"
 #include "tests/test_util.h"
 
@@ -38,6 +39,25 @@ TEST(EvaluationTest, AccuracyIsZeroForTheTruthAndGrowsWithTheError) {
   IdentificationParameters half = apriori;
   for (int i = 0; i < kNumParameters; ++i) half[i] = 0.5 * (apriori[i] + truth[i]);
   EXPECT_LT(EvaluateAccuracy(truth, half, nominal, readings).mean_position_error_m, before.mean_position_error_m);
+}
+
+// Where forward kinematics failed at every pose there is no error: null in
+// the report, never a 0.0 that reads as a perfect model.
+TEST(EvaluationTest, AccuracyJsonIsNullWhereForwardKinematicsFailedEverywhere) {
+  AccuracySummary before;
+  before.poses = 10;
+  before.mean_position_error_m = 8e-3;
+  before.max_orientation_error_rad = 0.02;
+  AccuracySummary after;
+  after.failed = 10;
+  const nlohmann::json j = AccuracyJson(before, after);
+  EXPECT_EQ(j["poses"], 0);
+  EXPECT_EQ(j["failed_poses"], 10);
+  EXPECT_DOUBLE_EQ(j["position_error_before_m"].get<double>(), 8e-3);
+  EXPECT_DOUBLE_EQ(j["max_orientation_error_before_rad"].get<double>(), 0.02);
+  for (const char* key : {"position_error_after_m", "orientation_error_after_rad", "max_position_error_after_m",
+                          "max_orientation_error_after_rad"})
+    EXPECT_TRUE(j[key].is_null()) << key;
 }
 
 }  // namespace
