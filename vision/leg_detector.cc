@@ -41,14 +41,17 @@ std::string DetectorOptions::Validate() const {
 
 namespace {
 
+// Every value the maps depend on, exactly (no packing that two cameras could share).
+using IntrinsicsKey = std::array<double, 11>;
+
 struct UndistortMaps {
-  std::array<double, 9> key{};
+  IntrinsicsKey key{};
   cv::Mat map_x, map_y;
 };
 
-std::array<double, 9> IntrinsicsKey(const PinholeIntrinsics& k) {
-  return {static_cast<double>(k.width) * 1e5 + k.height, k.fx, k.fy, k.cx, k.cy, k.distortion[0], k.distortion[1],
-          k.distortion[2] * 1e3 + k.distortion[3], k.distortion[4]};
+IntrinsicsKey KeyOf(const PinholeIntrinsics& k) {
+  return {static_cast<double>(k.width), static_cast<double>(k.height), k.fx, k.fy, k.cx, k.cy,
+          k.distortion[0], k.distortion[1], k.distortion[2], k.distortion[3], k.distortion[4]};
 }
 
 }  // namespace
@@ -57,7 +60,7 @@ cv::Mat UndistortImage(const cv::Mat& image, const PinholeIntrinsics& k) {
   // The maps depend only on the intrinsics: kept for the last few cameras.
   static std::mutex mutex;
   static std::deque<std::shared_ptr<const UndistortMaps>> cache;
-  const std::array<double, 9> key = IntrinsicsKey(k);
+  const IntrinsicsKey key = KeyOf(k);
   std::shared_ptr<const UndistortMaps> maps;
   {
     std::lock_guard<std::mutex> lock(mutex);
