@@ -25,7 +25,12 @@ LegAxisObservation ReadLeg(const JsonReader& r, const json& jl, const std::strin
   const std::optional<LegStatus> s = ParseLegStatus(status);
   if (!s) throw InputError(r.file, lp + ".status", "ok, out_of_view, occluded, not_found or inconsistent_width", "'" + status + "'");
   o.status = *s;
-  if (!o.ok()) return o;
+  if (!o.ok()) {
+    if (r.Has(jl, "reason") && !jl["reason"].is_null()) o.reason = r.String(jl["reason"], lp + ".reason");
+    if (r.Has(jl, "contrast_grey")) o.contrast_grey = r.Number(jl["contrast_grey"], lp + ".contrast_grey");
+    if (r.Has(jl, "image_noise_grey")) o.image_noise_grey = r.Number(jl["image_noise_grey"], lp + ".image_noise_grey");
+    return o;
+  }
   o.u_camera = r.Vector3(r.Get(jl, "u_camera", lp), lp + ".u_camera");
   if (std::abs(o.u_camera.norm() - 1.0) > 1e-6)
     throw InputError(r.file, lp + ".u_camera", "a unit vector", fmt::format("norm {:.9g}", o.u_camera.norm()));
@@ -81,7 +86,14 @@ std::vector<LegAxisObservation> ReadLegs(const JsonReader& r, const json& legs, 
 
 json LegJson(const LegAxisObservation& o) {
   json l = {{"index", o.leg}, {"status", ToString(o.status)}};
-  if (!o.ok()) return l;
+  if (!o.ok()) {
+    if (!o.reason.empty()) l["reason"] = o.reason;
+    if (o.contrast_grey > 0.0 || o.image_noise_grey > 0.0) {
+      l["contrast_grey"] = o.contrast_grey;
+      l["image_noise_grey"] = o.image_noise_grey;
+    }
+    return l;
+  }
   if (o.lines_px.size() == 2) l["lines_px"] = {ToJson(o.lines_px[0]), ToJson(o.lines_px[1])};
   if (o.h_camera.size() == 2) l["h_camera"] = {ToJson(o.h_camera[0]), ToJson(o.h_camera[1])};
   l["u_camera"] = ToJson(o.u_camera);

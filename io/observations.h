@@ -50,6 +50,11 @@ struct LineMeasurement {
 struct LegAxisObservation {
   int leg = 0;                     // 1..6 (model-free cylinders: 1..N)
   LegStatus status = LegStatus::kOk;
+  // Not measured: why, in a word (vision/leg_detector.h's LegMissReason: "occlusion", "clutter",
+  // "contrast", "edges", "fit", "width", "axis"; empty when unknown), and for "contrast"/"edges" the
+  // outline contrast and the image noise it was compared with (grey levels; 0 when unknown).
+  std::string reason;
+  double contrast_grey = 0.0, image_noise_grey = 0.0;
   Vec3 u_camera = Vec3::Zero();    // eq. 4, unit
   std::optional<Vec3> M_ls;        // eq. 5, axis point with y = 0
   Vec3 M_svd = Vec3::Zero();       // eq. 5, axis point closest to the camera centre

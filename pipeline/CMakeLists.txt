@@ -2,7 +2,7 @@
 # evaluation, simulation study, import, the --expect baseline) and the thin
 # `sgcal` command line (one *_command.cc per sub-command: parse, call one
 # library function, print).
-set(SGCAL_EXPERIMENT_SOURCES baseline.cc import_dataset.cc log.cc plot.cc simulation_study.cc)
+set(SGCAL_EXPERIMENT_SOURCES baseline.cc detection_truth.cc import_dataset.cc log.cc plot.cc simulation_study.cc)
 set(SGCAL_COMMAND_SOURCES calibrate_command.cc cli.cc compare_command.cc detect_command.cc import_command.cc
                           scene_command.cc scene_report.cc simulate_command.cc)
 if(SGCAL_BUILD_RENDER)

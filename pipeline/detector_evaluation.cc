@@ -136,7 +136,7 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
     std::vector<PredictedLeg> predicted;
     for (int leg : cam.observed_legs) {
       const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
-      if (t.in_view) predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+      if (t.in_view) predicted.push_back({leg, t.image.lines_px, t.image.segments_px, {}});
     }
     for (size_t ni = 0; ni < options.noise_dn.size(); ++ni) {
       const double sigma = options.noise_dn[ni];

@@ -11,6 +11,7 @@
 #include "calib/measurements.h"
 #include "io/dataset_file.h"
 #include "io/json_file.h"
+#include "pipeline/detection_truth.h"
 #include "pipeline/log.h"
 #include "render/contrast_check.h"
 #include "scenes/kinematics.h"
@@ -148,6 +149,9 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
                              FrameProgress("detected"));
   r.detect_s = Seconds(t0);
   LogInfo("run: {}", r.detected.BriefReport());
+  const DetectionTruthSummary against_truth = EvaluateDetectionAgainstTruth(
+      ReadDatasetManifest(File(out_dir, "dataset")), LoadObservations(File(out_dir, "observations.json")));
+  LogInfo("run: detection {}", against_truth.BriefReport());
 
   // 3. Calibrate with each method (the first one is the report's), 4. evaluate against the truth.
   r.ground_truth = ParametersFromPlatform(scene.platform);
@@ -162,7 +166,8 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"samples_per_pixel", o.samples_per_pixel},
               {"perturbation_m", o.perturbation_m},
               {"encoder_noise_m", o.encoder_noise_m},
-              {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}}};
+              {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}},
+              {"detection_truth", against_truth.ToJson()}};
   t0 = std::chrono::steady_clock::now();
   const std::string observations = File(out_dir, "observations.json");
   const std::string observations_name =

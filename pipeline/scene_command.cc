@@ -7,7 +7,11 @@
 
 #include "pipeline/log.h"
 #include "pipeline/scene_report.h"
+#include "io/json_file.h"
+#include "io/output_dir.h"
 #include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/random_scene.h"
 #include "scenes/scene_yaml.h"
 
 namespace sgcal {
@@ -39,6 +43,27 @@ void RunSceneValidate(const std::vector<std::string>& files) {
   }
 }
 
+struct SceneRandomArgs {
+  std::uint64_t seed = 1;
+  double min_size_m = 0.1, max_size_m = 1.5;
+  std::string out;
+};
+
+void RunSceneRandom(const SceneRandomArgs& a) {
+  RandomSceneOptions o;
+  o.min_size_m = a.min_size_m;
+  o.max_size_m = a.max_size_m;
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("--min-size/--max-size: " + e);
+  const std::string yaml = SceneToYaml(RandomScene(a.seed, o));
+  if (a.out.empty()) {
+    std::fputs(yaml.c_str(), stdout);
+    return;
+  }
+  PrepareOutputFile(a.out, "--out", {});
+  WriteTextFileAtomic(a.out, yaml);
+  LogInfo("scene random: wrote {}", a.out);
+}
+
 }  // namespace
 
 void AddSceneCommand(CLI::App& app) {
@@ -58,6 +83,17 @@ void AddSceneCommand(CLI::App& app) {
       "validate", "Check scene files: exit 0 when all are valid, 2 with a message naming the file and field otherwise");
   validate->add_option("files", *files, "Scene files (YAML)")->required();
   validate->callback([files] { RunSceneValidate(*files); });
+
+  auto random_args = std::make_shared<SceneRandomArgs>();
+  CLI::App* random = scene->add_subcommand(
+      "random", "Draw a varied scene (platform 0.1-1.5 m, 3-6 cameras, 4-16 mm lenses with or without distortion, "
+                "lights, materials, extreme-leg or random-workspace plan; scenes/random_scene.h), deterministic in "
+                "--seed, as a YAML scene file");
+  random->add_option("--seed", random_args->seed, "Seed of the draw (also the scene's seed)")->capture_default_str();
+  random->add_option("--min-size", random_args->min_size_m, "Smallest base joint circle diameter (m)")->capture_default_str();
+  random->add_option("--max-size", random_args->max_size_m, "Largest base joint circle diameter (m)")->capture_default_str();
+  random->add_option("--out", random_args->out, "Scene file to write (YAML); standard output when omitted");
+  random->callback([random_args] { RunSceneRandom(*random_args); });
 }
 
 }  // namespace sgcal

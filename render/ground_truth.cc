@@ -7,73 +7,10 @@
 
 #include "io/dataset_file.h"
 #include "io/json_file.h"
-#include "render/scene_mesh.h"
 #include "scenes/kinematics.h"
+#include "scenes/outline_visibility.h"
 
 namespace sgcal {
-namespace {
-
-constexpr double kNoHit = std::numeric_limits<double>::infinity();
-
-// Smallest t in (0, t_max) where the ray t d (from the origin) meets the
-// finite cylinder [P0, P0 + L u] of radius R, side or caps; kNoHit otherwise.
-double RayCylinder(const Vec3& d, const Vec3& P0, const Vec3& u, double L, double R) {
-  const Vec3 w = -P0;
-  const double du = d.dot(u), wu = w.dot(u);
-  double best = kNoHit;
-  const Vec3 dxu = d.cross(u);
-  const double a = dxu.squaredNorm();
-  if (a > 1e-18) {
-    const double dist = w.dot(dxu) / std::sqrt(a);
-    if (std::abs(dist) <= R) {
-      const double b = d.dot(w) - du * wu;
-      const double root = std::sqrt(a * (R * R - dist * dist));
-      for (double t : {(-b - root) / a, (-b + root) / a}) {
-        const double s = t * du + wu;
-        if (t > 0.0 && s >= 0.0 && s <= L) best = std::min(best, t);
-      }
-    }
-  }
-  if (std::abs(du) > 1e-15) {
-    for (double sc : {0.0, L}) {
-      const double t = (sc - wu) / du;
-      if (t > 0.0 && (t * d - P0 - sc * u).squaredNorm() <= R * R) best = std::min(best, t);
-    }
-  }
-  return best;
-}
-
-double RaySphere(const Vec3& d, const Vec3& c, double R) {
-  const double b = d.dot(c), disc = b * b - (c.squaredNorm() - R * R);
-  if (disc < 0.0) return kNoHit;
-  const double t0 = b - std::sqrt(disc), t1 = b + std::sqrt(disc);
-  return t0 > 0.0 ? t0 : (t1 > 0.0 ? t1 : kNoHit);
-}
-
-struct Occluder {
-  enum Kind { kCylinder, kSphere } kind;
-  Vec3 p;      // cylinder start or sphere centre (camera frame)
-  Vec3 u;      // cylinder axis
-  double L = 0, R = 0;
-  int leg = 0;  // owning leg (1..6) or 0
-};
-
-// The solids the renderer draws (PlatformSolids), in the camera frame.
-std::vector<Occluder> Occluders(const Platform& platform, const Iso3& T, const Iso3& T_camera_base) {
-  std::vector<Occluder> out;
-  for (const Solid& s : PlatformSolids(platform, T)) {
-    const Vec3 a = T_camera_base * s.from_base;
-    if (s.kind == Solid::Kind::kSphere) {
-      out.push_back({Occluder::kSphere, a, Vec3::Zero(), 0, s.radius_m, s.leg});
-    } else {
-      const Vec3 b = T_camera_base * s.to_base;
-      out.push_back({Occluder::kCylinder, a, (b - a).normalized(), (b - a).norm(), s.radius_m, s.leg});
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_index, int shot_index,
                              const Iso3& T_base_effector, const PerLeg<double>& encoder_readings_m,
@@ -90,7 +27,7 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
   truth.encoder_readings_m = encoder_readings_m;
   const LegState legs = InverseKinematics(p, T_base_effector);
   truth.leg_lengths_m = legs.length_m;
-  const std::vector<Occluder> occluders = Occluders(p, T_base_effector, truth.T_camera_base);
+  const std::vector<CameraSolid> solids = SolidsInCamera(p, T_base_effector, truth.T_camera_base);
   const PinholeIntrinsics& k = truth.camera.intrinsics;
   const double R = p.leg().radius_m, s0 = p.leg().section_start_m, s1 = p.leg().section_end_m;
   for (int j = 0; j < 6; ++j) {
@@ -122,17 +59,7 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
           any_outside = true;
           continue;
         }
-        const double t_point = P.norm();
-        const Vec3 d = P / t_point;
-        bool hidden = false;
-        for (const Occluder& oc : occluders) {
-          if (oc.leg == leg.index) continue;  // a convex leg does not hide its own outline
-          const double t = oc.kind == Occluder::kCylinder ? RayCylinder(d, oc.p, oc.u, oc.L, oc.R) : RaySphere(d, oc.p, oc.R);
-          if (t < t_point * (1.0 - 1e-9)) {
-            hidden = true;
-            break;
-          }
-        }
+        const bool hidden = HiddenByOtherPart(solids, P, leg.index);
         if (hidden) any_occluded = true;
         else ++visible;
       }

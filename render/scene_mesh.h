@@ -16,17 +16,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "scenes/platform_solids.h"
 #include "scenes/scene.h"
 
 namespace sgcal {
 
 // Material slots, in MaterialParts() order.
 enum MaterialSlot : std::int32_t {
-  kLegBody = 0,
-  kLegRod = 1,
-  kJoints = 2,
-  kBasePlate = 3,
-  kEffectorPlate = 4,
+  kLegBody = kPartLegBody,
+  kLegRod = kPartLegRod,
+  kJoints = kPartJoint,
+  kBasePlate = kPartBasePlate,
+  kEffectorPlate = kPartEffectorPlate,
   kFloor = 5,
   kBackground = 6,
   kNumMaterialSlots = 7
@@ -41,23 +42,7 @@ struct MeshVertex {
   std::int32_t leg;    // 1..6 for leg parts, 0 otherwise
 };
 
-// One solid part of the platform at a pose, in the base frame: the one list
-// of what is drawn (scene_mesh.cc) and of what can hide an outline
-// (ground_truth.cc), so the two cannot disagree. The floor is not a solid.
-struct Solid {
-  enum class Kind { kCylinder, kSphere };
-  Kind kind = Kind::kCylinder;
-  Vec3 from_base = Vec3::Zero();  // cylinder start, or sphere centre
-  Vec3 to_base = Vec3::Zero();    // cylinder end
-  double radius_m = 0.0;
-  std::int32_t material = 0;      // MaterialSlot
-  std::int32_t leg = 0;           // 1..6 for the legs' cylinders, 0 otherwise
-  bool caps = false;              // closed ends (cylinders)
-};
-
-// Per leg: the observed body (caps), the adapter from the base joint, the rod
-// to the effector joint, the two joint balls; then the base and effector plates.
-std::vector<Solid> PlatformSolids(const Platform& platform, const Iso3& T_base_effector);
+// What is drawn is scenes/platform_solids.h's PlatformSolids (meshed, or ray cast for the legs).
 
 // A finite cylinder drawn by ray casting, with its bounding box's triangles.
 struct CylinderImpostor {

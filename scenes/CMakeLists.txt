@@ -8,9 +8,12 @@ add_library(sgcal_scenes
   leg_projection.cc
   parallel.cc
   perturbation.cc
+  outline_visibility.cc
   platform.cc
+  platform_solids.cc
   pose_plan.cc
   random.cc
+  random_scene.cc
   scene.cc
   sensor.cc
   scene_yaml.cc

@@ -15,7 +15,7 @@ endfunction()
 
 sgcal_part_tests(scenes LIBS sgcal_scenes SOURCES
   scenes/camera_test.cc scenes/geometry_test.cc scenes/identification_test.cc scenes/kinematics_test.cc
-  scenes/leg_projection_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/pose_plan_test.cc
+  scenes/leg_projection_test.cc scenes/outline_visibility_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/pose_plan_test.cc
   scenes/random_test.cc scenes/scene_yaml_test.cc)
 sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_test.cc io/observations_test.cc io/output_dir_test.cc)
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES

@@ -60,7 +60,12 @@ LegAxisObservation ToObservation(const LegObservation& obs) {
   LegAxisObservation o;
   o.leg = obs.index;
   o.status = obs.status;
-  if (!o.ok()) return o;
+  if (!o.ok()) {
+    o.reason = ToString(obs.reason);
+    o.contrast_grey = obs.contrast_grey;
+    o.image_noise_grey = obs.image_noise_grey;
+    return o;
+  }
   std::array<LineMeasurement, 2> measured{};
   for (size_t i = 0; i < 2; ++i) {
     o.lines_px.push_back(obs.lines[i].line);
@@ -86,6 +91,17 @@ void WriteOverlay(const std::string& path, const cv::Mat& grey8, const std::vect
     for (const auto& p : predicted)
       if (p.index == obs.index) pred = &p;
     for (size_t i = 0; i < 2; ++i) {
+      // Where the prediction says another part hides (magenta) or crowds (orange) the outline.
+      if (pred && !pred->clearance[i].empty()) {
+        const auto& c = pred->clearance[i];
+        const Vec2 s0 = pred->segments_px[i][0], s1 = pred->segments_px[i][1];
+        for (size_t k = 0; k < c.size(); ++k) {
+          if (c[k] == OutlineSample::kClear) continue;
+          const Vec2 p = s0 + ((static_cast<double>(k) + 0.5) / static_cast<double>(c.size())) * (s1 - s0);
+          cv::circle(rgb, cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))), 1,
+                     c[k] == OutlineSample::kHidden ? cv::Scalar(255, 0, 255) : cv::Scalar(255, 140, 0), -1);
+        }
+      }
       for (const Vec2& e : obs.edge_points[i]) {
         const int u = static_cast<int>(std::lround(e.x())), v = static_cast<int>(std::lround(e.y()));
         if (u >= 0 && v >= 0 && u < rgb.cols && v < rgb.rows) rgb.at<cv::Vec3b>(v, u) = cv::Vec3b(0, 255, 0);
@@ -104,7 +120,10 @@ void WriteOverlay(const std::string& path, const cv::Mat& grey8, const std::vect
     }
     if (pred) {
       const Vec2 c = 0.5 * (pred->segments_px[0][0] + pred->segments_px[1][1]);
-      cv::putText(rgb, std::to_string(obs.index) + (obs.status == LegStatus::kOk ? "" : std::string(" ") + ToString(obs.status)),
+      std::string label = std::to_string(obs.index);
+      if (obs.status != LegStatus::kOk) label += std::string(" ") + ToString(obs.status);
+      if (obs.reason != LegMissReason::kNone) label += std::string(" (") + ToString(obs.reason) + ")";
+      cv::putText(rgb, label,
                   cv::Point(static_cast<int>(c.x()) + 12, static_cast<int>(c.y())), cv::FONT_HERSHEY_SIMPLEX, 0.6,
                   cv::Scalar(255, 220, 0), 2);
     }
@@ -121,7 +140,8 @@ FrameObservation DetectFrame(const DatasetEntry& entry, const FrameInput& in, co
   if (det.model_free)
     prediction.legs = FindParallelLinePairs(in.grey, in.camera.intrinsics);
   else
-    prediction = PredictLegs(scene.platform, in.camera, in.info.encoder_readings_m);
+    prediction = PredictLegs(scene.platform, in.camera, in.info.encoder_readings_m,
+                             OutlineClassOptions{96, det.band_px + det.clearance_margin_px});
   const std::vector<LegObservation> legs =
       DetectLegs(in.grey, in.camera.intrinsics, prediction.legs, scene.platform.leg().radius_m, det);
   FrameObservation f;

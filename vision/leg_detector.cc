@@ -1,6 +1,8 @@
 #include "vision/leg_detector.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -22,6 +24,20 @@ const char* ToString(DetectorKind kind) {
   return "unknown";
 }
 
+const char* ToString(LegMissReason reason) {
+  switch (reason) {
+    case LegMissReason::kNone: return "";
+    case LegMissReason::kOcclusion: return "occlusion";
+    case LegMissReason::kClutter: return "clutter";
+    case LegMissReason::kContrast: return "contrast";
+    case LegMissReason::kEdges: return "edges";
+    case LegMissReason::kFit: return "fit";
+    case LegMissReason::kWidth: return "width";
+    case LegMissReason::kAxis: return "axis";
+  }
+  return "";
+}
+
 DetectorKind ParseDetectorKind(const std::string& name) {
   if (name == "baseline") return DetectorKind::kPixelLeastSquares;
   if (name == "devernay") return DetectorKind::kDevernayTls;
@@ -36,6 +52,12 @@ std::string DetectorOptions::Validate() const {
   if (!(end_margin_px >= 0.0)) return fmt::format("end_margin_px: expected >= 0, got {}", end_margin_px);
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
+  if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
+  if (!(min_clear_fraction >= 0.0 && min_clear_fraction <= 1.0))
+    return fmt::format("min_clear_fraction: expected in [0, 1], got {}", min_clear_fraction);
+  if (!(min_visible_fraction >= 0.0 && min_visible_fraction <= 1.0))
+    return fmt::format("min_visible_fraction: expected in [0, 1], got {}", min_visible_fraction);
+  if (!(min_visible_px >= 0.0)) return fmt::format("min_visible_px: expected >= 0, got {}", min_visible_px);
   return "";
 }
 
@@ -123,6 +145,46 @@ void PropagateAxisCovariance(const Eigen::Matrix3d& Kt, double R, LegObservation
   obs->m_ls_covariance = C.bottomRightCorner<3, 3>();
 }
 
+// Whether the sample of `clearance` at `along` px of a segment of length `len` is clear (all clear when empty).
+bool ClearAt(const std::vector<OutlineSample>& clearance, double along, double len) {
+  if (clearance.empty()) return true;
+  const double x = along / len * static_cast<double>(clearance.size());
+  const auto k = static_cast<size_t>(std::clamp(x, 0.0, static_cast<double>(clearance.size()) - 1.0));
+  return clearance[k] == OutlineSample::kClear;
+}
+
+double Bilinear(const cv::Mat& img, const Vec2& p) {
+  const int u0 = static_cast<int>(std::floor(p.x())), v0 = static_cast<int>(std::floor(p.y()));
+  if (u0 < 0 || v0 < 0 || u0 + 1 >= img.cols || v0 + 1 >= img.rows) return std::nan("");
+  const double fu = p.x() - u0, fv = p.y() - v0;
+  const double a = img.at<float>(v0, u0), b = img.at<float>(v0, u0 + 1), c = img.at<float>(v0 + 1, u0),
+               d = img.at<float>(v0 + 1, u0 + 1);
+  return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
+}
+
+// Median |I(inside) - I(outside)| at 3 px either side of the predicted outlines' clear parts (ideal image).
+double OutlineContrast(const cv::Mat& grey, const PredictedLeg& leg) {
+  std::vector<double> d;
+  for (size_t i = 0; i < 2; ++i) {
+    const Eigen::Vector3d& l = leg.lines_px[i];
+    const Vec2 n(l.x(), l.y());
+    const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+    const double len = (s1 - s0).norm();
+    const Vec2 inside_mid = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
+    const Vec2 inward = (n.dot(inside_mid) + l.z() >= 0.0 ? 1.0 : -1.0) * n;
+    for (double a = 0.5; a < len; a += 1.0) {
+      if (!ClearAt(leg.clearance[i], a, len)) continue;
+      const Vec2 p = s0 + (a / len) * (s1 - s0);
+      const double in = Bilinear(grey, p + 3.0 * inward), out = Bilinear(grey, p - 3.0 * inward);
+      if (std::isfinite(in) && std::isfinite(out)) d.push_back(std::abs(in - out));
+    }
+  }
+  if (d.empty()) return 0.0;
+  auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+  std::nth_element(d.begin(), mid, d.end());
+  return *mid;
+}
+
 }  // namespace
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
@@ -135,7 +197,8 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   LineFitOptions fit_options = o.fit;
   fit_options.least_squares = o.kind == DetectorKind::kPixelLeastSquares;
   fit_options.robust = o.kind != DetectorKind::kPixelLeastSquares;
-  std::vector<EdgePoint> edges = DetectEdges(image, edge_options);
+  EdgeStats edge_stats;
+  std::vector<EdgePoint> edges = DetectEdges(image, edge_options, &edge_stats);
   if (k.has_distortion() && !edges.empty()) {
     // Lines are straight in the ideal pinhole image: undistort the edge points.
     std::vector<cv::Point2f> distorted, ideal;
@@ -150,17 +213,38 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   // The step fit samples intensities along the ideal (pinhole) lines: with
   // distortion, in the image undistorted to the same K.
   const bool refine = o.kind == DetectorKind::kModelStep;
-  cv::Mat grey;
-  if (refine) {
-    image.convertTo(grey, CV_32F);
-    if (k.has_distortion()) grey = UndistortImage(grey, k);
-  }
+  cv::Mat grey;  // undistorted when needed, made on the first use
+  auto ideal_grey = [&]() -> const cv::Mat& {
+    if (grey.empty()) {
+      image.convertTo(grey, CV_32F);
+      if (k.has_distortion()) grey = UndistortImage(grey, k);
+    }
+    return grey;
+  };
   const Eigen::Matrix3d Kt = k.K().transpose();
   std::vector<LegObservation> out;
   for (const PredictedLeg& leg : legs) {
     LegObservation obs;
     obs.index = leg.index;
     bool ok = true;
+    auto miss = [&](LegStatus status, LegMissReason reason) {
+      obs.status = status;
+      obs.reason = reason;
+      ok = false;
+    };
+    // Predicted clearance first: a line mostly hidden or crowded is not measured at all.
+    for (size_t i = 0; i < 2 && ok; ++i) {
+      const auto& c = leg.clearance[i];
+      if (c.empty()) continue;
+      const double n = static_cast<double>(c.size());
+      const double clear = static_cast<double>(std::count(c.begin(), c.end(), OutlineSample::kClear)) / n;
+      const double visible = 1.0 - static_cast<double>(std::count(c.begin(), c.end(), OutlineSample::kHidden)) / n;
+      const double len = (leg.segments_px[i][1] - leg.segments_px[i][0]).norm();
+      if (visible < o.min_visible_fraction || visible * len < o.min_visible_px)
+        miss(LegStatus::kOccluded, LegMissReason::kOcclusion);
+      else if (clear < o.min_clear_fraction)
+        miss(LegStatus::kNotFound, LegMissReason::kClutter);
+    }
     for (size_t i = 0; i < 2 && ok; ++i) {
       const Eigen::Vector3d& pred = leg.lines_px[i];
       const Vec2 n(pred.x(), pred.y());
@@ -168,30 +252,44 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const Vec2 dir = (s1 - s0).normalized();
       const double len = (s1 - s0).norm();
       std::vector<Vec2> points;
+      int crowded_out = 0;  // points left out because the prediction says the outline is crowded there
       for (const EdgePoint& e : edges) {
         const double dist = pred.x() * e.p_px.x() + pred.y() * e.p_px.y() + pred.z();
         if (std::abs(dist) > o.band_px) continue;
         const double along = dir.dot(e.p_px - s0);
         if (along < o.end_margin_px || along > len - o.end_margin_px) continue;
         if (std::abs(e.gradient.dot(n)) < cos_max) continue;
+        if (!ClearAt(leg.clearance[i], along, len)) {
+          ++crowded_out;
+          continue;
+        }
         points.push_back(e.p_px);
       }
+      if (static_cast<int>(points.size()) < o.min_points && static_cast<int>(points.size()) + crowded_out >= o.min_points) {
+        miss(LegStatus::kNotFound, LegMissReason::kClutter);
+        break;
+      }
       if (static_cast<int>(points.size()) < o.min_points) {
-        obs.status = LegStatus::kNotFound;
-        ok = false;
+        obs.contrast_grey = OutlineContrast(ideal_grey(), leg);
+        obs.image_noise_grey = edge_stats.image_noise;
+        miss(LegStatus::kNotFound,
+             obs.contrast_grey < 5.0 * edge_stats.image_noise ? LegMissReason::kContrast : LegMissReason::kEdges);
         break;
       }
       fit_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + i;
       const auto fit = FitLine(points, fit_options);
       if (!fit || fit->points < o.min_points) {
-        obs.status = LegStatus::kNotFound;
-        ok = false;
+        miss(LegStatus::kNotFound, LegMissReason::kFit);
         break;
       }
       LineFit f = *fit;
       if (refine) {
         const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-        if (const auto step = RefineLineByStepFit(grey, f.line, from, to, o.step)) f.line = step->line;
+        const auto& clearance = leg.clearance[i];
+        const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
+        if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
+                                                  clearance.empty() ? std::function<bool(const Vec2&)>() : usable))
+          f.line = step->line;
       }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
       const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
@@ -211,14 +309,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const Vec2 mid = 0.25 * (leg.segments_px[0][0] + leg.segments_px[0][1] + leg.segments_px[1][0] + leg.segments_px[1][1]);
       const double predicted = width(leg.lines_px[0], leg.lines_px[1], mid);
       const double measured = width(obs.lines[0].line, obs.lines[1].line, mid);
-      if (std::abs(measured - predicted) > o.max_width_error_px) {
-        obs.status = LegStatus::kInconsistentWidth;
-        ok = false;
-      }
+      if (std::abs(measured - predicted) > o.max_width_error_px) miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
     }
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);
       obs.status = obs.axis ? LegStatus::kOk : LegStatus::kNotFound;
+      obs.reason = obs.axis ? LegMissReason::kNone : LegMissReason::kAxis;
       if (obs.axis) PropagateAxisCovariance(Kt, radius_m, &obs);
     }
     out.push_back(obs);

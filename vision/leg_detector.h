@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "io/observations.h"
+#include "scenes/outline_visibility.h"
 #include "vision/cylinder_axis.h"
 #include "vision/line_fit.h"
 #include "vision/step_fit.h"
@@ -46,6 +47,16 @@ struct DetectorOptions {
   // kInconsistentWidth: one line was fitted to another edge. 0: off.
   double max_width_error_px = 1.0;
   StepFitOptions step;  // kModelStep
+  // Clearance (scenes/outline_visibility.h): the prediction marks where another part of the model hides or
+  // crowds each outline within band_px + clearance_margin_px (the margin for the a priori model's error);
+  // only edge points at clear samples are used. A line that is not hidden over at least
+  // min_visible_fraction of its segment and min_visible_px is not measured (status occluded: the truth's
+  // `in_view` rule, render/ground_truth.h); one with less than min_clear_fraction clear neither
+  // (not_found, reason clutter).
+  double clearance_margin_px = 2.0;
+  double min_visible_fraction = 0.5;
+  double min_visible_px = 50.0;
+  double min_clear_fraction = 0.2;
   // No a priori model: legs are pairs of long parallel lines (vision/model_free.h), written as
   // numbered "cylinders" instead of legs (sgcal detect --model-free).
   bool model_free = false;
@@ -56,11 +67,30 @@ struct PredictedLeg {
   int index = 0;  // 1..6
   std::array<Eigen::Vector3d, 2> lines_px;
   std::array<std::array<Vec2, 2>, 2> segments_px;
+  // Per line, samples evenly along its segment (scenes/outline_visibility.h); empty: all clear.
+  std::array<std::vector<OutlineSample>, 2> clearance;
 };
+
+// Why a leg was not measured (written as the observations' "reason").
+enum class LegMissReason {
+  kNone,
+  kOcclusion,  // the prediction says another part hides an outline
+  kClutter,    // the prediction says another part's outline runs within the band of an outline
+  kContrast,   // too few edge points, and the outline's contrast is under 5x the image noise
+  kEdges,      // too few edge points in the band although the contrast is there (the prediction is off?)
+  kFit,        // no robust line through the edge points
+  kWidth,      // the two fitted outlines are not as far apart as predicted
+  kAxis,       // the two lines give no axis (eq. 4-5)
+};
+const char* ToString(LegMissReason reason);  // "", "occlusion", "clutter", "contrast", "edges", "fit", "width", "axis"
 
 struct LegObservation {
   int index = 0;
   LegStatus status = LegStatus::kNotFound;  // kOk or why not
+  LegMissReason reason = LegMissReason::kNone;
+  // Median |inside - outside| grey level 3 px either side of the predicted outlines, over their clear
+  // parts, and the image noise sigma it is compared with (computed for legs not measured).
+  double contrast_grey = 0.0, image_noise_grey = 0.0;
   std::array<LineFit, 2> lines;      // oriented as conventions.md
   std::array<Vec3, 2> h_camera;
   std::optional<CylinderAxis> axis;

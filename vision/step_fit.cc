@@ -48,7 +48,8 @@ struct ProfileCost {
 }  // namespace
 
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
-                                           const Vec2& to, const StepFitOptions& o) {
+                                           const Vec2& to, const StepFitOptions& o,
+                                           const std::function<bool(const Vec2&)>& usable) {
   const Vec2 n0(l0.x(), l0.y());
   const Vec2 t0(-n0.y(), n0.x());
   // Reference point: the middle of the stretch, on the initial line.
@@ -64,6 +65,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   std::vector<double> taus;
   std::vector<std::vector<double>> samples;
   for (double tau = -span; tau <= span; tau += o.profile_spacing_px) {
+    if (usable && !usable(p0 + tau * t0)) continue;
     std::vector<double> I;
     bool ok = true;
     for (double d : offsets) {

@@ -12,6 +12,7 @@
 // Solved with Ceres (automatic derivatives, Huber loss on intensities).
 #pragma once
 
+#include <functional>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -35,8 +36,10 @@ struct StepFit {
   int profiles = 0;
 };
 
-// `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use.
+// `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;
+// with `usable`, only the profiles whose centre (on the initial line) it accepts.
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
-                                           const Vec2& to, const StepFitOptions& options = {});
+                                           const Vec2& to, const StepFitOptions& options = {},
+                                           const std::function<bool(const Vec2&)>& usable = {});
 
 }  // namespace sgcal

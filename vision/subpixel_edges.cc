@@ -1,5 +1,6 @@
 #include "vision/subpixel_edges.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -11,12 +12,40 @@ std::string EdgeOptions::Validate() const {
   if (!(sigma_px >= 0.0 && sigma_px <= 10.0)) return fmt::format("sigma_px: expected in [0, 10], got {}", sigma_px);
   if (!(low_threshold > 0.0 && high_threshold >= low_threshold))
     return fmt::format("thresholds: expected 0 < low <= high, got {} and {}", low_threshold, high_threshold);
+  if (adaptive && !(low_noise_multiple > 0.0 && high_noise_multiple >= low_noise_multiple && min_threshold > 0.0))
+    return fmt::format("noise multiples: expected 0 < low <= high and min_threshold > 0, got {}, {} and {}",
+                       low_noise_multiple, high_noise_multiple, min_threshold);
   return "";
 }
 
-std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& o) {
+namespace {
+
+// 1.4826 x the median of |values| over every `stride`-th pixel (cv::Mat CV_32F).
+double RobustSigma(const cv::Mat& values, int stride) {
+  std::vector<float> v;
+  v.reserve(values.total() / static_cast<size_t>(stride) + 1);
+  for (int r = 0; r < values.rows; r += 1)
+    for (int c = (r % stride); c < values.cols; c += stride) v.push_back(std::abs(values.at<float>(r, c)));
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return 1.4826 * static_cast<double>(*mid);
+}
+
+}  // namespace
+
+double ImageNoiseSigma(const cv::Mat& image32f) {
+  if (image32f.rows < 3 || image32f.cols < 3) return 0.0;
+  const cv::Matx33f N(1, -2, 1, -2, 4, -2, 1, -2, 1);
+  cv::Mat r;
+  cv::filter2D(image32f, r, CV_32F, N, cv::Point(-1, -1), 0.0, cv::BORDER_REPLICATE);
+  return RobustSigma(r, 3) / 6.0;  // sum of N's squared coefficients: 36
+}
+
+std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& o, EdgeStats* stats) {
   cv::Mat f;
   image.convertTo(f, CV_32F);
+  const double image_noise = stats ? ImageNoiseSigma(f) : 0.0;
   if (o.sigma_px > 0.0) {
     const int r = static_cast<int>(std::ceil(3.0 * o.sigma_px));
     cv::GaussianBlur(f, f, cv::Size(2 * r + 1, 2 * r + 1), o.sigma_px, o.sigma_px, cv::BORDER_REPLICATE);
@@ -30,11 +59,19 @@ std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& o) {
     }
   cv::Mat mag;
   cv::magnitude(gx, gy, mag);
+  double low = o.low_threshold, high = o.high_threshold, gradient_noise = 0.0;
+  if (o.adaptive || stats) gradient_noise = RobustSigma(gx, 3);
+  if (o.adaptive) {
+    low = std::min(low, std::max(o.min_threshold, o.low_noise_multiple * gradient_noise));
+    high = std::min(high, std::max(o.min_threshold, o.high_noise_multiple * gradient_noise));
+    high = std::max(high, low);
+  }
+  if (stats) *stats = {gradient_noise, image_noise, low, high};
   // Candidates: Canny on the gradient we computed (L2 norm), so thresholds are |g| per pixel.
   cv::Mat dx16, dy16, edges;
   gx.convertTo(dx16, CV_16S, 8.0);  // 1/8 grey-level resolution
   gy.convertTo(dy16, CV_16S, 8.0);
-  cv::Canny(dx16, dy16, edges, 8.0 * o.low_threshold, 8.0 * o.high_threshold, true);
+  cv::Canny(dx16, dy16, edges, 8.0 * low, 8.0 * high, true);
   std::vector<EdgePoint> points;
   for (int v = 2; v + 2 < f.rows; ++v) {
     const auto* e = edges.ptr<std::uint8_t>(v);

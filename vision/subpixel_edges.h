@@ -28,11 +28,33 @@ struct EdgeOptions {
   double sigma_px = 1.0;        // Gaussian smoothing before the gradient
   double low_threshold = 5.0;   // Canny hysteresis on |g| of the smoothed image, grey levels per pixel
   double high_threshold = 15.0;
+  // Noise-adaptive thresholds (off by default; `sgcal detect --adaptive-edges`): each is lowered to
+  // `*_noise_multiple` x the image's gradient noise sigma_g (robust: 1.4826 x the median |g_x| over
+  // the image, which is flat almost everywhere), never below `min_threshold`. A dim leg then keeps its
+  // edges while pure noise stays under the high one (a Rayleigh |g| passes 8 sigma_g with probability
+  // e^-32). Off by default: on the default run it measures 533 legs instead of 499, but the dim legs it
+  // adds are measured worse than their sigmas say (outline offset RMS 0.029 px instead of 0.022,
+  // method ml's dX 0.042 mm instead of 0.040).
+  bool adaptive = false;
+  double low_noise_multiple = 3.0;
+  double high_noise_multiple = 8.0;
+  double min_threshold = 0.5;
   bool subpixel = true;         // false: pixel centres (the paper's baseline)
   std::string Validate() const;
 };
 
+// What DetectEdges measured on the image.
+struct EdgeStats {
+  double gradient_noise = 0.0;  // sigma_g, grey levels per pixel
+  double image_noise = 0.0;     // sigma of the raw image: 1.4826 x median |I * N| / 6, N the 3x3 Laplacian
+                                // difference mask [1 -2 1; -2 4 -2; 1 -2 1] (Immerkaer 1996, median form)
+  double low_threshold = 0.0, high_threshold = 0.0;  // as used
+};
+
 // `image` is one-channel 8-, 16-bit or 32-bit float; thresholds are in its units per pixel.
-std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& options);
+std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& options, EdgeStats* stats = nullptr);
+
+// Robust noise estimate of one CV_32F image (EdgeStats::image_noise).
+double ImageNoiseSigma(const cv::Mat& image32f);
 
 }  // namespace sgcal

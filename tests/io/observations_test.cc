@@ -43,6 +43,9 @@ ObservationSet Sample() {
   LegAxisObservation missing;
   missing.leg = 5;
   missing.status = LegStatus::kInconsistentWidth;
+  missing.reason = "width";
+  missing.contrast_grey = 3.5;
+  missing.image_noise_grey = 1.25;
   f.legs = {ok, missing};
   set.frames.push_back(f);
   return set;
@@ -71,6 +74,9 @@ TEST(ObservationsFileTest, SaveThenLoadKeepsWhatTheDetectorMeasured) {
   EXPECT_EQ((*l.measured)[1].sigma_offset_px, 0.0044);
   EXPECT_EQ(l.M_ls_covariance, a.frames[0].legs[0].M_ls_covariance);
   EXPECT_EQ(f.legs[1].status, LegStatus::kInconsistentWidth);
+  EXPECT_EQ(f.legs[1].reason, "width");
+  EXPECT_EQ(f.legs[1].contrast_grey, 3.5);
+  EXPECT_EQ(f.legs[1].image_noise_grey, 1.25);
   // The same bytes when written again: one format, one writer.
   EXPECT_EQ(ObservationsJson(b).dump(2), ObservationsJson(a).dump(2));
 }

@@ -1,6 +1,7 @@
 // Leg outlines detected on flat renders, against the analytic truth.
 #include "vision/leg_detector.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +13,9 @@
 #include "render/renderer.h"
 #include "render/sensor_model.h"
 #include "scenes/kinematics.h"
+#include "scenes/outline_visibility.h"
+#include "scenes/random_scene.h"
+#include "vision/prediction.h"
 #include "tests/test_util.h"
 
 namespace sgcal {
@@ -45,7 +49,7 @@ TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
       for (int leg : cam.observed_legs) {
         const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
         if (!t.in_view) continue;
-        predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+        predicted.push_back({leg, t.image.lines_px, t.image.segments_px, {}});
       }
       for (int d = 0; d < 3; ++d) {
         DetectorOptions o;
@@ -116,7 +120,7 @@ TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
   std::vector<PredictedLeg> predicted;
   for (int leg : cam.observed_legs) {
     const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
-    predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+    predicted.push_back({leg, t.image.lines_px, t.image.segments_px, {}});
   }
   const int shots = 24;
   std::map<int, std::vector<double>> z_ls, u_x;
@@ -192,11 +196,14 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
         .convertTo(grey, CV_32F);
     const FrameTruth truth = ComputeFrameTruth(scene, 0, static_cast<int>(k), 0, poses[k],
                                                InverseKinematics(scene.platform, poses[k]).encoder_m);
+    // What the detector's prediction also says (vision/prediction.h): where other parts crowd the outlines.
+    const std::vector<CameraSolid> solids = SolidsInCamera(scene.platform, poses[k], cam.T_camera_base());
     std::vector<PredictedLeg> predicted;
     for (int leg : cam.observed_legs) {
       const LegTruth& t = truth.legs[static_cast<size_t>(leg - 1)];
       if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0)
-        predicted.push_back({leg, t.image.lines_px, t.image.segments_px});
+        predicted.push_back({leg, t.image.lines_px, t.image.segments_px,
+                             ClassifyOutline(solids, cam.intrinsics, leg, t.image, {96, 8.0})});
     }
     DetectorOptions o;
     o.kind = kind;
@@ -230,6 +237,68 @@ TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
   ASSERT_GE(pinhole.lines, 3 * 2 * 3 * 3);  // at least 3 legs per pose found
   ASSERT_GE(lens.lines, pinhole.lines - 6);
   EXPECT_LE(lens.rms(), 1.2 * pinhole.rms());
+}
+
+
+// Seeded varied scenes (scenes/random_scene.h, lens distortion removed: the
+// occlusion logic does not depend on it), flat renders: with the prediction's
+// clearance (vision/prediction.h, exact model), no leg the truth marks hidden
+// by another part is reported ok, and the legs the truth calls fully visible
+// are found.
+TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
+  int occluded = 0, occluded_ok = 0, fully_visible = 0, fully_visible_ok = 0, crowded_or_hidden = 0;
+  std::map<std::string, int> reasons;
+  RenderOptions ro;
+  ro.shading = Shading::kFlat;
+  ro.samples_per_pixel = 16;
+  Renderer renderer(ro);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Scene scene = RandomScene(seed);
+    for (Camera& cam : scene.cameras) cam.intrinsics.distortion = {0, 0, 0, 0, 0};
+    PosePlan plan = scene.pose_plan;
+    plan.count = 2;
+    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, seed);
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      const Camera& cam = scene.cameras[c];
+      for (size_t k = 0; k < poses.size(); ++k) {
+        const RenderedImage img = renderer.Render(scene, cam, cam.intrinsics, poses[k]);
+        cv::Mat grey;
+        cv::Mat(img.height, img.width, CV_32F, const_cast<float*>(img.value.data())).convertTo(grey, CV_32F, 255.0);
+        const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
+        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
+        DetectorOptions o;
+        o.kind = DetectorKind::kDevernayTls;
+        const Prediction prediction =
+            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
+        for (const LegObservation& obs :
+             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o)) {
+          const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
+          const bool ok = obs.status == LegStatus::kOk;
+          if (t.status == "occluded") {
+            ++occluded;
+            occluded_ok += ok;
+            EXPECT_FALSE(ok) << "seed " << seed << " " << cam.name << " pose " << k << " leg " << obs.index;
+          }
+          if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0) {
+            ++fully_visible;
+            fully_visible_ok += ok;
+            if (!ok) ++reasons[ToString(obs.reason)];
+          }
+          crowded_or_hidden += obs.reason == LegMissReason::kOcclusion || obs.reason == LegMissReason::kClutter;
+        }
+      }
+    }
+  }
+  std::string missed;
+  for (const auto& [reason, n] : reasons) missed += " " + reason + ": " + std::to_string(n);
+  std::printf("[ figures  ] 5 random scenes, flat renders: %d legs occluded in the truth, %d reported ok; %d/%d fully "
+              "visible legs found (missed:%s); %d legs left out as hidden or crowded by the prediction\n",
+              occluded, occluded_ok, fully_visible_ok, fully_visible, missed.c_str(), crowded_or_hidden);
+  EXPECT_GT(occluded, 0);  // the scenes do hide legs: the test can fail
+  // Recall is issue 11's open part: 130 of 152 (85.5 %) measured when this test was written; the misses are
+  // outlines crowded by another part (clutter) and outlines with too few edge points in the band (edges).
+  // A guard against regressions, not the target (99.5 %).
+  EXPECT_GE(fully_visible_ok, 0.8 * fully_visible);
 }
 
 }  // namespace

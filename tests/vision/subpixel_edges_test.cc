@@ -56,6 +56,38 @@ TEST(SubpixelEdgesTest, DevernayLocatesABlurredStepToAFewHundredthsOfAPixel) {
   }
 }
 
+// A dim edge (8 grey levels of contrast) in seeded Gaussian noise of sigma 1:
+// the fixed thresholds (5 / 15 grey levels per px on |g|) see nothing, the
+// noise-adaptive ones (3 / 8 sigma_g) find it, and pure noise stays quiet.
+TEST(SubpixelEdgesTest, NoiseAdaptiveThresholdsFindADimEdgeAndIgnoreNoise) {
+  cv::Mat img = StepImage(100.3, 0.05, 1.0);
+  img = 40.0f + (img - 40.0f) * (8.0f / 160.0f);
+  cv::Mat noise(img.size(), CV_32F);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 1.0);
+  const cv::Mat noisy = img + noise;
+  auto on_edge = [](const std::vector<EdgePoint>& points) {
+    int n = 0;
+    for (const EdgePoint& p : points) n += std::abs(p.p_px.x() - (100.3 + 0.05 * (p.p_px.y() - 80.0))) < 1.0;
+    return n;
+  };
+  const EdgeOptions fixed;  // the default
+  EXPECT_LT(on_edge(DetectEdges(noisy, fixed)), 10);
+  EdgeOptions adaptive_options;
+  adaptive_options.adaptive = true;
+  EdgeStats stats;
+  const auto adaptive = DetectEdges(noisy, adaptive_options, &stats);
+  std::printf("[ figures  ] dim edge (8 grey levels, noise 1): image noise estimate %.3f, gradient noise %.3f, "
+              "thresholds %.2f / %.2f, %d of 160 rows found, %zu points in all\n",
+              stats.image_noise, stats.gradient_noise, stats.low_threshold, stats.high_threshold, on_edge(adaptive),
+              adaptive.size());
+  EXPECT_NEAR(stats.image_noise, 1.0, 0.1);  // the median-Immerkaer estimate of the sigma we added
+  EXPECT_GT(on_edge(adaptive), 140);
+  EXPECT_LT(static_cast<int>(adaptive.size()) - on_edge(adaptive), 40);  // few noise edges
+  // Noise alone: nothing passes 8 sigma_g.
+  EXPECT_LT(DetectEdges(40.0f + noise, adaptive_options).size(), 10u);
+}
+
 TEST(SubpixelEdgesTest, PixelModeKeepsPixelCentres) {
   const cv::Mat img = StepImage(100.3, 0.0, 1.0);
   EdgeOptions o;

@@ -1,0 +1,172 @@
+#include "pipeline/detection_truth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <fmt/format.h>
+#include <opencv2/core.hpp>
+
+#include "io/image_io.h"
+#include "io/json_file.h"
+#include "scenes/errors.h"
+#include "vision/leg_detector.h"
+#include "vision/subpixel_edges.h"
+
+namespace sgcal {
+namespace {
+
+using nlohmann::json;
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+double Bilinear(const cv::Mat& img, const Vec2& p) {
+  const int u0 = static_cast<int>(std::floor(p.x())), v0 = static_cast<int>(std::floor(p.y()));
+  if (u0 < 0 || v0 < 0 || u0 + 1 >= img.cols || v0 + 1 >= img.rows) return std::nan("");
+  const double fu = p.x() - u0, fv = p.y() - v0;
+  const double a = img.at<float>(v0, u0), b = img.at<float>(v0, u0 + 1), c = img.at<float>(v0 + 1, u0),
+               d = img.at<float>(v0 + 1, u0 + 1);
+  return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
+}
+
+struct TruthLeg {
+  std::string status;
+  bool fully_visible = false;
+  std::array<Eigen::Vector3d, 2> lines;
+  std::array<std::array<Vec2, 2>, 2> segments;
+};
+
+}  // namespace
+
+json DetectionTruthSummary::ToJson() const {
+  return {{"frames", frames},
+          {"observed_legs", observed},
+          {"visible", visible},
+          {"visible_found", visible_found},
+          {"fully_visible", fully_visible},
+          {"strong", strong},
+          {"strong_found", strong_found},
+          {"recall_strong", recall_strong()},
+          {"strong_missed", strong_missed},
+          {"hidden", hidden},
+          {"ok_on_occluded", ok_on_occluded},
+          {"ok_on_out_of_view", ok_on_out_of_view},
+          {"offset_samples", offset_samples},
+          {"offset_rms_px", offset_rms_px},
+          {"offset_median_px", offset_median_px},
+          {"offset_max_px", offset_max_px}};
+}
+
+std::string DetectionTruthSummary::BriefReport() const {
+  return fmt::format("against the truth: recall {}/{} ({:.2f} %) of fully visible legs with contrast >= 5x noise, "
+                     "{}/{} of visible legs; {} reported ok on occluded legs, {} on legs out of view; outline "
+                     "offset RMS {:.4f} px (median {:.4f}, max {:.3f}, {} samples)",
+                     strong_found, strong, 100.0 * recall_strong(), visible_found, visible, ok_on_occluded,
+                     ok_on_out_of_view, offset_rms_px, offset_median_px, offset_max_px, offset_samples);
+}
+
+DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set) {
+  DetectionTruthSummary s;
+  std::map<std::string, const DatasetEntry*> entries;
+  for (const DatasetEntry& e : dataset.frames) entries[e.id] = &e;
+  std::vector<double> offsets;
+  double offset2 = 0.0;
+  for (const FrameObservation& f : set.frames) {
+    const auto it = entries.find(f.id);
+    if (it == entries.end() || !it->second->frame_is_truth) continue;
+    const std::string truth_path = dataset.Path(it->second->frame);
+    const json t = ReadJsonFile(truth_path, "sgcal-truth");
+    JsonReader r{truth_path};
+    std::map<int, TruthLeg> truth;
+    try {
+    for (const json& jl : r.Get(t, "legs", "")) {
+      TruthLeg leg;
+      leg.status = r.String(r.Get(jl, "status", "legs[]"), "legs[].status");
+      if (leg.status == "ok") {
+        const json& vf = r.Get(jl, "visible_fraction", "legs[]");
+        leg.fully_visible = vf.is_array() && vf.size() == 2 && vf[0].get<double>() >= 1.0 && vf[1].get<double>() >= 1.0;
+        for (size_t i = 0; i < 2; ++i) {
+          const json& l = jl["lines_px"][i];
+          leg.lines[i] = Eigen::Vector3d(l[0].get<double>(), l[1].get<double>(), l[2].get<double>());
+          for (size_t e = 0; e < 2; ++e)
+            leg.segments[i][e] = Vec2(jl["segments_px"][i][e][0].get<double>(), jl["segments_px"][i][e][1].get<double>());
+        }
+      }
+      truth[r.Integer(r.Get(jl, "index", "legs[]"), "legs[].index")] = leg;
+    }
+    } catch (const json::exception& e) {
+      throw InputError(truth_path, "legs", "the truth of conventions.md", e.what());
+    }
+    ++s.frames;
+    cv::Mat grey;  // the ideal image, loaded when a fully visible leg needs its contrast
+    double noise = 0.0;
+    for (const LegAxisObservation& o : f.legs) {
+      const auto tl = truth.find(o.leg);
+      if (tl == truth.end()) continue;
+      const TruthLeg& T = tl->second;
+      ++s.observed;
+      if (T.status != "ok") {
+        ++s.hidden;
+        if (o.ok()) ++(T.status == "occluded" ? s.ok_on_occluded : s.ok_on_out_of_view);
+        continue;
+      }
+      ++s.visible;
+      s.visible_found += o.ok();
+      if (o.ok() && o.lines_px.size() == 2) {
+        for (size_t i = 0; i < 2; ++i)
+          for (double a : {0.25, 0.5, 0.75}) {
+            const Vec2 p = T.segments[i][0] + a * (T.segments[i][1] - T.segments[i][0]);
+            // The detected line's distance to the true outline's point (orientation-free).
+            double best = 1e9;
+            for (const Eigen::Vector3d& l : o.lines_px) best = std::min(best, std::abs(l.x() * p.x() + l.y() * p.y() + l.z()));
+            offsets.push_back(best);
+            offset2 += best * best;
+          }
+      }
+      if (!T.fully_visible) continue;
+      ++s.fully_visible;
+      if (grey.empty()) {
+        const GrayImage image = ReadGrayImage(dataset.Path(it->second->image));
+        const float scale = 255.0f / static_cast<float>((1 << std::clamp(image.bits, 8, 16)) - 1);
+        grey.create(image.height, image.width, CV_32F);
+        for (int v = 0; v < image.height; ++v)
+          for (int u = 0; u < image.width; ++u)
+            grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
+        noise = ImageNoiseSigma(grey);
+        const FrameInfo info = ReadFrameInfo(truth_path);
+        if (info.intrinsics.has_distortion()) grey = UndistortImage(grey, info.intrinsics);
+      }
+      std::vector<double> d;
+      for (size_t i = 0; i < 2; ++i) {
+        const Eigen::Vector3d& l = T.lines[i];
+        const Vec2 n(l.x(), l.y());
+        const Vec2 other = 0.5 * (T.segments[1 - i][0] + T.segments[1 - i][1]);
+        const Vec2 inward = (n.dot(other) + l.z() >= 0.0 ? 1.0 : -1.0) * n;
+        const double len = (T.segments[i][1] - T.segments[i][0]).norm();
+        for (double a = 0.5; a < len; a += 1.0) {
+          const Vec2 p = T.segments[i][0] + (a / len) * (T.segments[i][1] - T.segments[i][0]);
+          const double in = Bilinear(grey, p + 3.0 * inward), out = Bilinear(grey, p - 3.0 * inward);
+          if (std::isfinite(in) && std::isfinite(out)) d.push_back(std::abs(in - out));
+        }
+      }
+      if (Median(d) < 5.0 * noise) continue;
+      ++s.strong;
+      if (o.ok()) ++s.strong_found;
+      else ++s.strong_missed[std::string(ToString(o.status)) + (o.reason.empty() ? "" : " (" + o.reason + ")")];
+    }
+  }
+  s.offset_samples = static_cast<int>(offsets.size());
+  if (!offsets.empty()) {
+    s.offset_rms_px = std::sqrt(offset2 / static_cast<double>(offsets.size()));
+    s.offset_max_px = *std::max_element(offsets.begin(), offsets.end());
+    s.offset_median_px = Median(offsets);
+  }
+  return s;
+}
+
+}  // namespace sgcal

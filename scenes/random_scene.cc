@@ -1,0 +1,134 @@
+#include "scenes/random_scene.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/kinematics.h"
+#include "scenes/random.h"
+
+namespace sgcal {
+namespace {
+
+constexpr std::uint64_t kRandomSceneStream = 0x5c3e;
+
+double Deg(double d) { return d * M_PI / 180.0; }
+
+std::optional<Scene> DrawScene(std::uint64_t seed, int attempt, const RandomSceneOptions& o) {
+  Rng rng(CounterHash(seed, kRandomSceneStream, static_cast<std::uint64_t>(attempt)), kRandomSceneStream);
+  const double D = std::exp(rng.Uniform(std::log(o.min_size_m), std::log(o.max_size_m)));
+  const double r = 0.5 * D;
+  PlatformSpec s;
+  s.name = fmt::format("random-{}", seed);
+  const double base_gap = rng.Uniform(6.0, 25.0), eff_gap = rng.Uniform(6.0, 25.0);
+  const double re = r * rng.Uniform(0.45, 0.75);
+  const bool non_planar = rng.Uniform01() < 0.5;
+  const double h = r * rng.Uniform(1.2, 1.8);
+  for (size_t j = 0; j < 6; ++j) {
+    const double pair = 120.0 * static_cast<double>(j / 2), side = j % 2 == 0 ? -1.0 : 1.0;
+    const double a = Deg(pair + side * base_gap + rng.Uniform(-2.0, 2.0));
+    // Effector joints pair up across neighbouring base pairs, as deltalab's (B_1 at 300 + gap, B_2 at 60 - gap, ...).
+    const double e_pair = 60.0 + 120.0 * static_cast<double>(((j + 5) % 6) / 2);
+    const double b = Deg(e_pair + (j % 2 == 0 ? 1.0 : -1.0) * eff_gap + rng.Uniform(-2.0, 2.0));
+    const double za = non_planar ? rng.Uniform(-0.08, 0.08) * r : 0.0;
+    const double zb = non_planar ? rng.Uniform(-0.08, 0.08) * r : 0.0;
+    s.A_in_base[j] = Vec3(r * std::cos(a), r * std::sin(a), za);
+    s.B_in_effector[j] = Vec3(re * std::cos(b), re * std::sin(b), zb);
+  }
+  s.T_base_effector_home = MakeIso3(Mat3::Identity(), Vec3(0.0, 0.0, h));
+  const double stroke = 0.5 * r;
+  double min_home_length = 1e9;
+  for (size_t j = 0; j < 6; ++j) {
+    const double L = (s.T_base_effector_home * s.B_in_effector[j] - s.A_in_base[j]).norm();
+    s.q0_m[j] = L - 0.5 * stroke;
+    min_home_length = std::min(min_home_length, L);
+  }
+  s.q_min_m = 0.0;
+  s.q_max_m = stroke;
+  const double leg_radius = r * rng.Uniform(0.035, 0.065);
+  s.leg = LegShape{.radius_m = leg_radius, .section_start_m = 0.10 * min_home_length,
+                   .section_end_m = 0.68 * min_home_length, .rod_radius_m = 0.5 * leg_radius,
+                   .joint_radius_m = 0.06 * r};
+  s.plates = PlateShape{.base_radius_m = 1.3 * r, .base_thickness_m = 0.06 * r, .effector_radius_m = 1.25 * re,
+                        .effector_thickness_m = 0.05 * r};
+  s.joint_limits = JointLimits{.base_max_rad = 0.9, .effector_max_rad = 0.9};
+  if (s.FirstProblem()) return std::nullopt;
+  const Platform platform = Platform::Create(s);
+
+  // Cameras: frame the platform's bounding sphere in ~75 % of the image height.
+  const int count = 3 + static_cast<int>(rng.UniformInt(4));
+  const double focal_mm = rng.Uniform(4.0, 16.0);
+  PinholeIntrinsics k = PinholeIntrinsics::FromFocalLength(focal_mm, 4.65, 1024, 768);
+  if (rng.Uniform01() < 0.5)
+    k.distortion = {rng.Uniform(-0.12, 0.04), rng.Uniform(-0.02, 0.03), rng.Uniform(-5e-4, 5e-4),
+                    rng.Uniform(-5e-4, 5e-4), 0.0};
+  const double bound = std::hypot(1.3 * r, 0.6 * h);
+  const double half_fov = std::atan(0.5 * k.height / k.fy);
+  double distance = bound / std::tan(0.75 * half_fov);
+  const double height = h * rng.Uniform(0.3, 0.9), azimuth = Deg(rng.Uniform(0.0, 360.0));
+  const int legs_per_camera = count >= 5 ? 3 : 4;
+  Scene scene{.name = s.name, .seed = seed, .platform = platform, .cameras = {}, .lights = {}, .materials = {},
+              .pose_plan = PosePlan{}, .sensor = SensorOptions{}};
+  const double light_gain = rng.Uniform(0.5, 2.0);
+  for (Light l : DefaultLights(LightScale(platform))) {
+    l.intensity *= light_gain;
+    if (l.type != Light::Type::kEnvironment)
+      l.position_in_base += r * Vec3(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), rng.Uniform(-0.5, 0.5));
+    scene.lights.push_back(l);
+  }
+  const char* leg_textures[] = {"none", "brushed", "noise"};
+  const char* floor_textures[] = {"none", "checker", "noise"};
+  const double leg_grey = rng.Uniform(0.3, 0.9), floor_grey = rng.Uniform(0.1, 0.7), bg = rng.Uniform(0.02, 0.3);
+  scene.materials = {
+      {"leg_body", {.base_color_rgb = Vec3::Constant(leg_grey), .metallic = rng.Uniform(0.0, 1.0),
+                    .roughness = rng.Uniform(0.2, 0.8), .texture = leg_textures[rng.UniformInt(3)]}},
+      {"leg_rod", {.base_color_rgb = {0.95, 0.95, 0.95}, .metallic = 1.0, .roughness = 0.12, .texture = "none"}},
+      {"joints", {.base_color_rgb = {0.55, 0.55, 0.58}, .metallic = 1.0, .roughness = 0.30, .texture = "none"}},
+      {"base_plate", {.base_color_rgb = Vec3::Constant(rng.Uniform(0.05, 0.5)), .metallic = 0.0,
+                      .roughness = 0.6, .texture = "noise"}},
+      {"effector_plate", {.base_color_rgb = {rng.Uniform(0.05, 0.6), rng.Uniform(0.05, 0.6), rng.Uniform(0.05, 0.6)},
+                          .metallic = 0.0, .roughness = 0.45, .texture = "none"}},
+      {"floor", {.base_color_rgb = Vec3::Constant(floor_grey), .metallic = 0.0, .roughness = 0.85,
+                 .texture = floor_textures[rng.UniformInt(3)]}},
+      {"background", {.base_color_rgb = Vec3::Constant(bg), .metallic = 0.0, .roughness = 1.0, .texture = "none"}},
+  };
+  PosePlan plan;
+  if (rng.Uniform01() < 0.5) {
+    plan.kind = PosePlan::Kind::kExtremeLegLengths;
+    plan.count = 15;
+    plan.band_fraction = 0.1;
+  } else {
+    plan.kind = PosePlan::Kind::kRandomWorkspace;
+    plan.count = 20;
+    plan.translation_half_range_m = Vec3(0.15 * r, 0.15 * r, 0.15 * r);
+    plan.rotation_half_range_rad = Vec3(0.12, 0.12, 0.2);
+  }
+  plan.workspace.stroke_margin_m = 0.005 * stroke;
+  plan.workspace.min_rcond = 1e-3;
+  scene.pose_plan = plan;
+  scene.sensor = SensorOptions{};
+  for (int tries = 0; tries < 8; ++tries, distance *= 1.15) {
+    scene.cameras = CameraRing(platform, k, count, azimuth, distance, height, Vec3(0.0, 0.0, 0.5 * h), legs_per_camera);
+    if (!FirstSceneProblem(scene)) return scene;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string RandomSceneOptions::Validate() const {
+  if (!(min_size_m > 0.0 && max_size_m >= min_size_m && max_size_m < 100.0))
+    return fmt::format("sizes: expected 0 < min <= max < 100 m, got {} and {}", min_size_m, max_size_m);
+  return "";
+}
+
+Scene RandomScene(std::uint64_t seed, const RandomSceneOptions& o) {
+  if (std::string e = o.Validate(); !e.empty()) throw InputError("random scene: " + e);
+  for (int attempt = 0; attempt < 50; ++attempt)
+    if (auto scene = DrawScene(seed, attempt, o)) return *scene;
+  throw RunError(fmt::format("random scene {}: no valid scene in 50 draws", seed));
+}
+
+}  // namespace sgcal
