@@ -16,7 +16,7 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay;
-  bool model_free = false, force = false, adaptive_edges = false;
+  bool model_free = false, force = false, fixed_edges = false;
   int threads = 2;
 };
 
@@ -24,7 +24,7 @@ void RunDetect(const DetectArgs& a) {
   DetectDatasetOptions o;
   o.detector.kind = ParseDetectorKind(a.detector);
   o.detector.model_free = a.model_free;
-  o.detector.edges.adaptive = a.adaptive_edges;
+  o.detector.edges.adaptive = !a.fixed_edges;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -65,9 +65,9 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_flag("--model-free", a->model_free,
                 "No a priori model: find pairs of long nearly parallel lines and write them per frame as numbered "
                 "\"cylinders\" (u pointing up the image) instead of legs");
-  cmd->add_flag("--adaptive-edges", a->adaptive_edges,
-                "Edge thresholds 3 / 8 x the image's gradient noise instead of 5 / 15 grey levels per px: finds dim "
-                "legs, which are then measured less accurately (docs/vision.md)");
+  cmd->add_flag("--fixed-edges", a->fixed_edges,
+                "Fixed edge thresholds (5 / 15 grey levels per px) instead of 3 / 8 x the image's gradient noise: "
+                "fewer dim legs found, those found slightly more accurate (docs/vision.md)");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red; "
                                            "predicted outline samples hidden magenta, crowded orange)");
   cmd->add_flag("--force", a->force,

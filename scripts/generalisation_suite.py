@@ -40,7 +40,7 @@ def scene_facts(path):
     cams = s["cameras"]
     k = cams[0]["intrinsics"]
     fx = k["fx"]
-    dist = k.get("distortion") or [0, 0, 0, 0, 0]
+    dist = cams[0].get("distortion") or k.get("distortion") or [0, 0, 0, 0, 0]
     return {
         "base_diameter_m": 2 * radius,
         "cameras": len(cams),

@@ -49,6 +49,7 @@ std::string DetectorOptions::Validate() const {
   const std::string e = edges.Validate();
   if (!e.empty()) return e;
   if (!(band_px > 0.0)) return fmt::format("band_px: expected > 0, got {}", band_px);
+  if (!(search_px >= 0.0 && search_px <= 200.0)) return fmt::format("search_px: expected in [0, 200], got {}", search_px);
   if (!(end_margin_px >= 0.0)) return fmt::format("end_margin_px: expected >= 0, got {}", end_margin_px);
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
@@ -185,6 +186,65 @@ double OutlineContrast(const cv::Mat& grey, const PredictedLeg& leg) {
   return *mid;
 }
 
+// The prediction moved by `shift` px along line 0's normal.
+PredictedLeg Shifted(const PredictedLeg& leg, double shift) {
+  if (shift == 0.0) return leg;
+  PredictedLeg out = leg;
+  const Vec2 n0(leg.lines_px[0].x(), leg.lines_px[0].y());
+  for (size_t i = 0; i < 2; ++i) {
+    Eigen::Vector3d& l = out.lines_px[i];
+    l.z() -= shift * Vec2(l.x(), l.y()).dot(n0);  // a point p + shift n0 is on the moved line
+    for (Vec2& e : out.segments_px[i]) e += shift * n0;
+  }
+  return out;
+}
+
+// Joint search of both outlines (section "Association" of docs/vision.md): the
+// shift delta along line 0's normal, within +-search_px in 0.5 px steps, at
+// which the fewer of the two outlines' consistent edge points (within 1.5 px of
+// the moved line, gradient within max_angle_deg, at clear samples) is largest.
+// Requiring both outlines at the leg's predicted width keeps a single edge
+// nearby (another leg, a shadow) from pulling the prediction. 0 when no shift
+// gathers min_points / 2 points on each outline; the smallest |delta| of ties.
+double FindLegShift(const std::vector<EdgePoint>& edges, const PredictedLeg& leg, const DetectorOptions& o) {
+  const double step = 0.5, window = 1.5;
+  const int half = static_cast<int>(std::ceil(o.search_px / step));
+  const int bins = 2 * half + 1;
+  std::array<std::vector<int>, 2> hist{std::vector<int>(static_cast<size_t>(bins), 0), std::vector<int>(static_cast<size_t>(bins), 0)};
+  const Vec2 n0(leg.lines_px[0].x(), leg.lines_px[0].y());
+  const double cos_max = std::cos(o.max_angle_deg * M_PI / 180.0);
+  for (size_t i = 0; i < 2; ++i) {
+    const Eigen::Vector3d& l = leg.lines_px[i];
+    const Vec2 n(l.x(), l.y());
+    const double sign = n.dot(n0) >= 0.0 ? 1.0 : -1.0;
+    const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+    const Vec2 dir = (s1 - s0).normalized();
+    const double len = (s1 - s0).norm();
+    for (const EdgePoint& e : edges) {
+      const double dist = l.x() * e.p_px.x() + l.y() * e.p_px.y() + l.z();
+      if (std::abs(dist) > o.search_px + window) continue;
+      const double along = dir.dot(e.p_px - s0);
+      if (along < o.end_margin_px || along > len - o.end_margin_px) continue;
+      if (std::abs(e.gradient.dot(n)) < cos_max) continue;
+      if (!ClearAt(leg.clearance[i], along, len)) continue;
+      const double delta = dist * sign;
+      const int lo = static_cast<int>(std::ceil((delta - window) / step)), hi = static_cast<int>(std::floor((delta + window) / step));
+      for (int b = std::max(lo, -half); b <= std::min(hi, half); ++b) ++hist[i][static_cast<size_t>(b + half)];
+    }
+  }
+  int best = -1;
+  double best_shift = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const int score = std::min(hist[0][static_cast<size_t>(b)], hist[1][static_cast<size_t>(b)]);
+    const double shift = (b - half) * step;
+    if (score > best || (score == best && std::abs(shift) < std::abs(best_shift))) {
+      best = score;
+      best_shift = shift;
+    }
+  }
+  return 2 * best >= o.min_points ? best_shift : 0.0;
+}
+
 }  // namespace
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
@@ -223,9 +283,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   };
   const Eigen::Matrix3d Kt = k.K().transpose();
   std::vector<LegObservation> out;
-  for (const PredictedLeg& leg : legs) {
+  for (const PredictedLeg& predicted_leg : legs) {
     LegObservation obs;
-    obs.index = leg.index;
+    obs.index = predicted_leg.index;
+    // The prediction moved to where the edges say the leg is (the a priori model can be off by more than the band).
+    obs.shift_px = o.search_px > 0.0 ? FindLegShift(edges, predicted_leg, o) : 0.0;
+    const PredictedLeg leg = Shifted(predicted_leg, obs.shift_px);
     bool ok = true;
     auto miss = [&](LegStatus status, LegMissReason reason) {
       obs.status = status;

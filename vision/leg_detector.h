@@ -39,6 +39,11 @@ struct DetectorOptions {
   EdgeOptions edges;
   LineFitOptions fit;
   double band_px = 6.0;
+  // Before the band search, both outlines are moved together by the shift (within +-search_px, along the
+  // first line's normal) that lines up the most edge points on both at once: for an a priori model off
+  // by more than the band. 0 (the default): off, because a neighbouring leg of the same apparent width
+  // can win the search (random-3 with 16 px: 170 legs measured, some on the wrong leg, 17 px off).
+  double search_px = 0.0;
   double end_margin_px = 6.0;
   double max_angle_deg = 20.0;
   int min_points = 30;
@@ -88,6 +93,7 @@ struct LegObservation {
   int index = 0;
   LegStatus status = LegStatus::kNotFound;  // kOk or why not
   LegMissReason reason = LegMissReason::kNone;
+  double shift_px = 0.0;  // how far the prediction was moved (FindLegShift in leg_detector.cc)
   // Median |inside - outside| grey level 3 px either side of the predicted outlines, over their clear
   // parts, and the image noise sigma it is compared with (computed for legs not measured).
   double contrast_grey = 0.0, image_noise_grey = 0.0;

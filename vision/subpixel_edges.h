@@ -28,14 +28,14 @@ struct EdgeOptions {
   double sigma_px = 1.0;        // Gaussian smoothing before the gradient
   double low_threshold = 5.0;   // Canny hysteresis on |g| of the smoothed image, grey levels per pixel
   double high_threshold = 15.0;
-  // Noise-adaptive thresholds (off by default; `sgcal detect --adaptive-edges`): each is lowered to
-  // `*_noise_multiple` x the image's gradient noise sigma_g (robust: 1.4826 x the median |g_x| over
-  // the image, which is flat almost everywhere), never below `min_threshold`. A dim leg then keeps its
-  // edges while pure noise stays under the high one (a Rayleigh |g| passes 8 sigma_g with probability
-  // e^-32). Off by default: on the default run it measures 533 legs instead of 499, but the dim legs it
-  // adds are measured worse than their sigmas say (outline offset RMS 0.029 px instead of 0.022,
-  // method ml's dX 0.042 mm instead of 0.040).
-  bool adaptive = false;
+  // Noise-adaptive thresholds (the default; `sgcal detect --fixed-edges` turns them off): each is
+  // lowered to `*_noise_multiple` x the image's gradient noise sigma_g (robust: 1.4826 x the median |g_x|
+  // over the image, which is flat almost everywhere), never below `min_threshold`. A dim leg then keeps
+  // its edges while pure noise stays under the high one (a Rayleigh |g| passes 8 sigma_g with
+  // probability e^-32). On a varied scene (random-3) 169 of 240 legs are measured instead of 26; on the
+  // default run 533 of 540 instead of 499, the dim legs added measured worse than the rest (outline
+  // offset RMS 0.029 px instead of 0.022, method ml's dX 0.042 mm instead of 0.040).
+  bool adaptive = true;
   double low_noise_multiple = 3.0;
   double high_noise_multiple = 8.0;
   double min_threshold = 0.5;

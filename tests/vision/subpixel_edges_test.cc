@@ -71,10 +71,10 @@ TEST(SubpixelEdgesTest, NoiseAdaptiveThresholdsFindADimEdgeAndIgnoreNoise) {
     for (const EdgePoint& p : points) n += std::abs(p.p_px.x() - (100.3 + 0.05 * (p.p_px.y() - 80.0))) < 1.0;
     return n;
   };
-  const EdgeOptions fixed;  // the default
+  EdgeOptions fixed;
+  fixed.adaptive = false;
   EXPECT_LT(on_edge(DetectEdges(noisy, fixed)), 10);
-  EdgeOptions adaptive_options;
-  adaptive_options.adaptive = true;
+  const EdgeOptions adaptive_options;  // the default
   EdgeStats stats;
   const auto adaptive = DetectEdges(noisy, adaptive_options, &stats);
   std::printf("[ figures  ] dim edge (8 grey levels, noise 1): image noise estimate %.3f, gradient noise %.3f, "
