@@ -50,6 +50,39 @@ def scene_facts(path):
     }
 
 
+def write_tables(out, rows):
+    keys = ["seed", "base_diameter_m", "cameras", "fx_px", "distortion", "plan", "perturbation_mm", "frames",
+            "strong_found", "strong", "recall_strong", "visible_found", "visible", "ok_on_occluded",
+            "ok_on_out_of_view", "offset_rms_px", "offset_median_px", "ml_dX_mm", "dX_over_diameter", "max_z",
+            "targets_met", "exit", "wall_s", "missed", "error"]
+    with open(os.path.join(out, "suite.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        for row in rows:
+            w.writerow(row)
+
+    def fmt(v, spec):
+        return "-" if v is None else format(v, spec)
+
+    lines = ["| seed | base (m) | cams | fx (px) | dist. | plan | recall (>= 5x noise) | ok on occluded | "
+             "offset RMS (px) | ml dX (mm) | dX / D (1e-4) | max z | targets |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["exit"] != 0:
+            lines.append(f"| {r['seed']} | {r['base_diameter_m']:.3f} | {r['cameras']} | {r['fx_px']:.0f} | "
+                         f"{'yes' if r['distortion'] else 'no'} | {r['plan']} | exit {r['exit']}: {r.get('error', '')} "
+                         "| | | | | | no |")
+            continue
+        lines.append(
+            f"| {r['seed']} | {r['base_diameter_m']:.3f} | {r['cameras']} | {r['fx_px']:.0f} | "
+            f"{'yes' if r['distortion'] else 'no'} | {r['plan']} | {r['strong_found']}/{r['strong']} "
+            f"({100 * r['recall_strong']:.1f} %) | {r['ok_on_occluded']} | {r['offset_rms_px']:.4f} | "
+            f"{fmt(r['ml_dX_mm'], '.4f')} | {fmt(r['dX_over_diameter'] and r['dX_over_diameter'] * 1e4, '.2f')} | "
+            f"{fmt(r['max_z'], '.1f')} | {'met' if r['targets_met'] else 'not met'} |")
+    with open(os.path.join(out, "suite.md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sgcal", required=True, help="the sgcal executable")
@@ -59,6 +92,7 @@ def main():
     ap.add_argument("--shots", type=int, default=1)
     ap.add_argument("--samples", type=int, default=12)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--methods", default="ml", help="sgcal run --methods (default ml: the targets are method ml's)")
     a = ap.parse_args()
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"suite: --out {a.out}: not empty; give a new folder")
@@ -76,7 +110,7 @@ def main():
         t0 = time.monotonic()
         proc = subprocess.run([a.sgcal, "run", "--scene", scene, "--out", run_dir, "--shots", str(a.shots),
                                "--samples", str(a.samples), "--threads", str(a.threads),
-                               "--perturbation-mm", f"{perturbation_mm:.6g}"],
+                               "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:
@@ -113,37 +147,9 @@ def main():
             f"offset RMS {row.get('offset_rms_px', 0):.4f} px, ml dX {row.get('ml_dX_mm')} mm, max z {row.get('max_z')}"
             if proc.returncode == 0 else f": {row.get('error')}"))
         rows.append(row)
-    keys = ["seed", "base_diameter_m", "cameras", "fx_px", "distortion", "plan", "perturbation_mm", "frames",
-            "strong_found", "strong", "recall_strong", "visible_found", "visible", "ok_on_occluded",
-            "ok_on_out_of_view", "offset_rms_px", "offset_median_px", "ml_dX_mm", "dX_over_diameter", "max_z",
-            "targets_met", "exit", "wall_s", "missed", "error"]
-    with open(os.path.join(a.out, "suite.csv"), "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        for row in rows:
-            w.writerow(row)
-
-    def fmt(v, spec):
-        return "-" if v is None else format(v, spec)
-
-    lines = ["| seed | base (m) | cams | fx (px) | dist. | plan | recall (>= 5x noise) | ok on occluded | "
-             "offset RMS (px) | ml dX (mm) | dX / D (1e-4) | max z | targets |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        if r["exit"] != 0:
-            lines.append(f"| {r['seed']} | {r['base_diameter_m']:.3f} | {r['cameras']} | {r['fx_px']:.0f} | "
-                         f"{'yes' if r['distortion'] else 'no'} | {r['plan']} | exit {r['exit']}: {r.get('error', '')} "
-                         "| | | | | | no |")
-            continue
-        lines.append(
-            f"| {r['seed']} | {r['base_diameter_m']:.3f} | {r['cameras']} | {r['fx_px']:.0f} | "
-            f"{'yes' if r['distortion'] else 'no'} | {r['plan']} | {r['strong_found']}/{r['strong']} "
-            f"({100 * r['recall_strong']:.1f} %) | {r['ok_on_occluded']} | {r['offset_rms_px']:.4f} | "
-            f"{fmt(r['ml_dX_mm'], '.4f')} | {fmt(r['dX_over_diameter'] and r['dX_over_diameter'] * 1e4, '.2f')} | "
-            f"{fmt(r['max_z'], '.1f')} | {'met' if r['targets_met'] else 'not met'} |")
-    with open(os.path.join(a.out, "suite.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+        write_tables(a.out, rows)  # after every scene: a long suite shows its table so far
+    with open(os.path.join(a.out, "suite.md")) as f:
+        print(f.read(), end="")
     return 0 if all(r["exit"] == 0 for r in rows) else 1
 
 
