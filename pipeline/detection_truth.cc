@@ -25,15 +25,6 @@ double Median(std::vector<double> v) {
   return *mid;
 }
 
-double Bilinear(const cv::Mat& img, const Vec2& p) {
-  const int u0 = static_cast<int>(std::floor(p.x())), v0 = static_cast<int>(std::floor(p.y()));
-  if (u0 < 0 || v0 < 0 || u0 + 1 >= img.cols || v0 + 1 >= img.rows) return std::nan("");
-  const double fu = p.x() - u0, fv = p.y() - v0;
-  const double a = img.at<float>(v0, u0), b = img.at<float>(v0, u0 + 1), c = img.at<float>(v0 + 1, u0),
-               d = img.at<float>(v0 + 1, u0 + 1);
-  return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
-}
-
 struct TruthLeg {
   std::string status;
   bool fully_visible = false;
@@ -141,20 +132,7 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
         const FrameInfo info = ReadFrameInfo(truth_path);
         if (info.intrinsics.has_distortion()) grey = UndistortImage(grey, info.intrinsics);
       }
-      std::vector<double> d;
-      for (size_t i = 0; i < 2; ++i) {
-        const Eigen::Vector3d& l = T.lines[i];
-        const Vec2 n(l.x(), l.y());
-        const Vec2 other = 0.5 * (T.segments[1 - i][0] + T.segments[1 - i][1]);
-        const Vec2 inward = (n.dot(other) + l.z() >= 0.0 ? 1.0 : -1.0) * n;
-        const double len = (T.segments[i][1] - T.segments[i][0]).norm();
-        for (double a = 0.5; a < len; a += 1.0) {
-          const Vec2 p = T.segments[i][0] + (a / len) * (T.segments[i][1] - T.segments[i][0]);
-          const double in = Bilinear(grey, p + 3.0 * inward), out = Bilinear(grey, p - 3.0 * inward);
-          if (std::isfinite(in) && std::isfinite(out)) d.push_back(std::abs(in - out));
-        }
-      }
-      if (Median(d) < 5.0 * noise) continue;
+      if (OutlineContrast(grey, PredictedLeg{o.leg, T.lines, T.segments, {}}) < 5.0 * noise) continue;
       ++s.strong;
       if (o.ok()) ++s.strong_found;
       else ++s.strong_missed[std::string(ToString(o.status)) + (o.reason.empty() ? "" : " (" + o.reason + ")")];

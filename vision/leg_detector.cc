@@ -163,7 +163,8 @@ double Bilinear(const cv::Mat& img, const Vec2& p) {
   return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
 }
 
-// Median |I(inside) - I(outside)| at 3 px either side of the predicted outlines' clear parts (ideal image).
+}  // namespace
+
 double OutlineContrast(const cv::Mat& grey, const PredictedLeg& leg) {
   std::vector<double> d;
   for (size_t i = 0; i < 2; ++i) {
@@ -244,8 +245,6 @@ double FindLegShift(const std::vector<EdgePoint>& edges, const PredictedLeg& leg
   }
   return 2 * best >= o.min_points ? best_shift : 0.0;
 }
-
-}  // namespace
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
                                        const std::vector<PredictedLeg>& legs, double radius_m,

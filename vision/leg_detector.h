@@ -112,6 +112,11 @@ struct LegObservation {
 // cv::remap, bicubic, border replicated. CV_32F in, CV_32F out.
 cv::Mat UndistortImage(const cv::Mat& image, const PinholeIntrinsics& intrinsics);
 
+// Median |I(inside) - I(outside)| 3 px either side of the leg's two outlines, every 1 px over their clear
+// samples (all of them without clearance), in `grey_ideal` (CV_32F, the ideal pinhole image: undistorted
+// when the lens has distortion). What `contrast_grey` reports; 0 when nothing can be sampled.
+double OutlineContrast(const cv::Mat& grey_ideal, const PredictedLeg& leg);
+
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,
                                        const std::vector<PredictedLeg>& legs, double radius_m,
                                        const DetectorOptions& options);
