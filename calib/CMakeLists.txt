@@ -1,4 +1,4 @@
-add_library(sgcal_calib calibration_report.cc evaluation.cc measurements.cc joint_centre.cc plate_from_distances.cc encoder_offsets.cc
+add_library(sgcal_calib calibration_report.cc evaluation.cc measurements.cc outline_plane_covariance.cc joint_centre.cc plate_from_distances.cc encoder_offsets.cc
                         paper_calibration.cc bundle_adjustment.cc simulation.cc)
 sgcal_target_defaults(sgcal_calib)
 find_package(Ceres REQUIRED)

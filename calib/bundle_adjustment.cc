@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <ceres/rotation.h>
@@ -70,6 +71,34 @@ bool LegLengthResidual::operator()(const T* base_plate, const T* effector_plate,
   return true;
 }
 
+template <typename T>
+bool LegPlanesResidual::operator()(const T* base_plate, const T* effector_plate, const T* camera, const T* effector,
+                                   const T* bias, T* r) const {
+  T a[3], ac[3], b[3], bb[3], bc[3];
+  PairDistanceResidual::Joint(base_plate, joint_, a);
+  ceres::AngleAxisRotatePoint(camera, a, ac);
+  PairDistanceResidual::Joint(effector_plate, joint_, b);
+  ceres::AngleAxisRotatePoint(effector, b, bb);
+  for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
+  ceres::AngleAxisRotatePoint(camera, bb, bc);
+  const T raw[4] = {PlaneResidual(h_[0], ac, camera + 3, R_, bias[0]), PlaneResidual(h_[0], bc, camera + 3, R_, bias[0]),
+                    PlaneResidual(h_[1], ac, camera + 3, -R_, bias[0]), PlaneResidual(h_[1], bc, camera + 3, -R_, bias[0])};
+  for (int i = 0; i < 4; ++i) {
+    r[i] = T(0.0);
+    for (int k = 0; k < 4; ++k) r[i] += W_(i, k) * raw[k];
+  }
+  return true;
+}
+
+// The double forms, for residual evaluation outside Ceres (and the tests).
+template bool PlaneOnBaseJointResidual::operator()<double>(const double*, const double*, const double*, double*) const;
+template bool PlaneOnEffectorJointResidual::operator()<double>(const double*, const double*, const double*, const double*,
+                                                               double*) const;
+
+ceres::CostFunction* LegPlanesResidual::Create(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W) {
+  return new ceres::AutoDiffCostFunction<LegPlanesResidual, 4, 12, 12, 6, 6, 1>(new LegPlanesResidual(joint, h, R, W));
+}
+
 ceres::CostFunction* PlaneOnBaseJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
   return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6, 1>(
       new PlaneOnBaseJointResidual(joint, h, eps_R, inv_sigma));
@@ -80,6 +109,21 @@ ceres::CostFunction* PlaneOnEffectorJointResidual::Create(int joint, const Vec3&
 }
 ceres::CostFunction* LegLengthResidual::Create(int joint, double q, double inv_sigma) {
   return new ceres::AutoDiffCostFunction<LegLengthResidual, 1, 12, 12, 6, 6>(new LegLengthResidual(joint, q, inv_sigma));
+}
+
+const char* ToString(PlaneWeighting w) {
+  switch (w) {
+    case PlaneWeighting::kAuto: return "auto";
+    case PlaneWeighting::kCovariance: return "covariance";
+    case PlaneWeighting::kIsotropic: return "isotropic";
+  }
+  return "?";
+}
+
+std::optional<PlaneWeighting> ParsePlaneWeighting(const std::string& name) {
+  for (PlaneWeighting w : {PlaneWeighting::kAuto, PlaneWeighting::kCovariance, PlaneWeighting::kIsotropic})
+    if (name == ToString(w)) return w;
+  return std::nullopt;
 }
 
 std::string BundleAdjustmentOptions::Validate() const {
@@ -117,6 +161,7 @@ struct MlState {
   std::vector<Pose6> cameras;              // T_camera_base per placement
   std::map<int, Pose6> effectors;          // T_base_effector per pose index
   std::map<int, PerLeg<double>> mean_q;    // mean encoder readings per pose index
+  std::map<int, int> readings;             // how many readings each mean is of
   double bias = 0.0;                       // outline bias (rad), constant unless estimated
 };
 
@@ -178,21 +223,71 @@ void InitialEffectorPoses(const std::vector<PlacementMeasurements>& measurements
     PerLeg<double> q = qn.first;
     for (double& v : q) v /= qn.second;
     st->mean_q[k] = q;
+    st->readings[k] = qn.second;
     Iso3 T = model.T_base_effector_home();
     ForwardKinematics(model, q, model.T_base_effector_home(), fk, &T);
     st->effectors[k] = ToPose6(T);
   }
 }
 
+// Chi-square median with 4 degrees of freedom: the variance factor's robust reference.
+constexpr double kChi2Median4 = 3.356694;
+
+// W = L^-1 with L L^T = G Cov(h) G^T, the covariance of one leg observation's
+// four plane residuals at the state's joints; nothing when it is not positive definite.
+std::optional<Eigen::Matrix4d> WhiteningMatrix(const AxisMeasurement& m, int joint, const Pose6& camera,
+                                               const Pose6& effector, const MlState& st) {
+  double a[3], ac[3], b[3], bb[3], bc[3];
+  PairDistanceResidual::Joint(st.base.data(), joint, a);
+  ceres::AngleAxisRotatePoint(camera.data(), a, ac);
+  PairDistanceResidual::Joint(st.eff.data(), joint, b);
+  ceres::AngleAxisRotatePoint(effector.data(), b, bb);
+  for (int i = 0; i < 3; ++i) bb[i] += effector[static_cast<size_t>(3 + i)];
+  ceres::AngleAxisRotatePoint(camera.data(), bb, bc);
+  Vec3 A, B;
+  for (int i = 0; i < 3; ++i) A[i] = ac[i] + camera[static_cast<size_t>(3 + i)], B[i] = bc[i] + camera[static_cast<size_t>(3 + i)];
+  Eigen::Matrix<double, 4, 6> G = Eigen::Matrix<double, 4, 6>::Zero();
+  G.block<1, 3>(0, 0) = A.transpose();
+  G.block<1, 3>(1, 0) = B.transpose();
+  G.block<1, 3>(2, 3) = A.transpose();
+  G.block<1, 3>(3, 3) = B.transpose();
+  const Eigen::Matrix4d C = G * m.h_covariance * G.transpose();
+  Eigen::LLT<Eigen::Matrix4d> llt(C);
+  if (llt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Matrix4d W = llt.matrixL().solve(Eigen::Matrix4d::Identity());
+  if (!W.allFinite()) return std::nullopt;
+  // Near-singular covariances (the four residuals carry only the line's 4 dof; C is rank 4 unless the
+  // joints coincide) would give absurd weights: refuse a condition worse than 1e12.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(C);
+  if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(3))) return std::nullopt;
+  return W;
+}
+
 // Both outline planes of every leg observation (each through the base and
-// the effector joint centre, eq. 5) and every pose's six leg lengths.
+// the effector joint centre, eq. 5), whitened per observation where it has a
+// covariance (weights at the state on entry), and every pose's six leg lengths.
 void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const BundleAdjustmentOptions& o,
-                  double sigma_plane, MlState& st, ceres::Problem& problem, BundleAdjustmentSummary* s) {
-  s->plane_residuals = s->length_residuals = 0;
+                  double sigma_plane, double s0, MlState& st, ceres::Problem& problem, BundleAdjustmentSummary* s,
+                  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>* whitened) {
+  s->plane_residuals = s->length_residuals = s->whitened_observations = 0;
+  whitened->clear();
   for (size_t c = 0; c < measurements.size(); ++c)
     for (const PoseMeasurement& p : measurements[c].poses)
       for (int j = 1; j <= 6; ++j)
         if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+          Pose6& effector = st.effectors[p.pose_index];
+          const bool whiten = o.weighting == PlaneWeighting::kCovariance ||
+                              (o.weighting == PlaneWeighting::kAuto && !m->from_detector);
+          if (whiten && m->has_h_covariance)
+            if (const auto W = WhiteningMatrix(*m, j, st.cameras[c], effector, st)) {
+              ceres::CostFunction* cost = LegPlanesResidual::Create(j, m->h, st.R, *W / s0);
+              std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias};
+              problem.AddResidualBlock(cost, MakeLoss(o.loss, 2.0 * o.loss_scale), blocks);
+              whitened->push_back({cost, blocks});
+              s->plane_residuals += 4;
+              ++s->whitened_observations;
+              continue;
+            }
           for (int i = 0; i < 2; ++i) {
             const double eps_R = i == 0 ? st.R : -st.R;
             problem.AddResidualBlock(
@@ -200,19 +295,34 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
                 MakeLoss(o.loss, o.loss_scale), st.base.data(), st.cameras[c].data(), &st.bias);
             problem.AddResidualBlock(
                 PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                MakeLoss(o.loss, o.loss_scale), st.eff.data(), st.cameras[c].data(), st.effectors[p.pose_index].data(),
-                &st.bias);
+                MakeLoss(o.loss, o.loss_scale), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias);
             s->plane_residuals += 2;
           }
         }
   for (auto& [k, q] : st.mean_q)
     for (int j = 1; j <= 6; ++j) {
-      problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / o.encoder_sigma_m),
+      const double sigma_q = o.encoder_sigma_m / std::sqrt(static_cast<double>(std::max(1, st.readings[k])));
+      problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / sigma_q),
                                MakeLoss(o.loss, o.loss_scale), st.base.data(), st.eff.data(), st.q0.data(),
                                st.effectors[k].data());
       ++s->length_residuals;
     }
   if (!o.estimate_outline_bias && problem.HasParameterBlock(&st.bias)) problem.SetParameterBlockConstant(&st.bias);
+}
+
+// The variance factor s0 (relative to the `s0` the whitened blocks were built
+// with): sqrt(median |r|^2 / median chi^2_4) over the whitened observations;
+// `s0` itself when there are none.
+double VarianceFactor(const std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>& whitened, double s0) {
+  std::vector<double> norms;
+  for (const auto& [cost, blocks] : whitened) {
+    double r[4];
+    if (!cost->Evaluate(blocks.data(), r, nullptr)) continue;
+    norms.push_back(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  }
+  if (norms.empty()) return s0;
+  std::nth_element(norms.begin(), norms.begin() + static_cast<long>(norms.size() / 2), norms.end());
+  return s0 * std::sqrt(norms[norms.size() / 2] / kChi2Median4);
 }
 
 // Unweighted residual RMS per kind into s, and the robust (MAD) spread of the
@@ -305,12 +415,14 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   BundleAdjustmentSummary s;
   s.placements = static_cast<int>(measurements.size());
   s.poses = static_cast<int>(st.effectors.size());
-  // Three passes: the plane sigma of the first is a guess, the next two use the MAD of the residuals.
-  double sigma_plane = 20e-6;
+  // Three passes: the plane sigma and variance factor of the first are guesses (whitening at the a priori
+  // state), the next two use the robust spread of the previous pass's residuals at its solution.
+  double sigma_plane = 20e-6, s0 = 1.0;
   ceres::Solver::Summary cs;
+  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
-    AddResiduals(measurements, o, sigma_plane, st, problem, &s);
+    AddResiduals(measurements, o, sigma_plane, s0, st, problem, &s, &whitened);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.max_num_iterations = o.max_iterations;
@@ -321,8 +433,12 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     so.logging_type = ceres::SILENT;
     ceres::Solve(so, &problem, &cs);
     s.sigma_plane_m = sigma_plane;
+    s.variance_factor = s0;
     const double mad_sigma = MeasureResiduals(measurements, st, &s);
-    if (pass < 2) sigma_plane = std::max(mad_sigma, 1e-9);
+    if (pass < 2) {
+      sigma_plane = std::max(mad_sigma, 1e-9);
+      if (o.estimate_variance_factor) s0 = std::max(VarianceFactor(whitened, s0), 1e-6);
+    }
     if (pass == 2) {
       StepSummary& step = s.solve;
       step.name = "ml (outline planes + leg lengths)";
@@ -336,6 +452,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
       step.rms_m = s.plane_rms_m;
       FillPredictedStd(problem, st, o, &s);
     }
+    whitened.clear();  // its cost functions belong to this pass's problem
   }
   if (cs.termination_type == ceres::FAILURE || !std::isfinite(cs.final_cost))
     throw RunError(fmt::format("method ml: the solve failed: {}", cs.message));
@@ -347,6 +464,16 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   s.outline_bias_rad = st.bias;
   s.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
+}
+
+BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>& measurements, const Platform& platform,
+                                       double encoder_sigma_m) {
+  BundleAdjustmentOptions o;
+  o.weighting = PlaneWeighting::kCovariance;
+  o.estimate_variance_factor = false;
+  o.loss = RobustLoss::kNone;
+  o.encoder_sigma_m = encoder_sigma_m;
+  return CalibrateBundleAdjustment(measurements, platform, o);
 }
 
 }  // namespace sgcal

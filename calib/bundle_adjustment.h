@@ -13,18 +13,34 @@
 // Unknowns: the 12 + 12 plate parameters and q0 (Table 2), one pose
 // T_camera_base per placement and one effector pose T_base_effector per
 // platform pose (shared by the placements that saw it). Ceres minimises the
-// weighted squares (plane residuals in metres / sigma_plane, lengths /
-// sigma_q), optionally with one more unknown, the detector's outline bias b
+// weighted squares, optionally with one more unknown, the detector's outline bias b
 // (rad: the outlines sit b |X| inside the silhouette at distance |X|; the
-// encoders fix the scale that b would otherwise trade against); sigma_plane is re-estimated twice from the robust spread (MAD) of the
-// plane residuals, so a Huber loss at 3 sigma discounts the few bad outlines. Start: the
+// encoders fix the scale that b would otherwise trade against).
+// Weights: the four plane residuals r = (h_1.A, h_1.B, h_2.A, h_2.B) - eps R of
+// one leg observation share the noise of h_1, h_2, so they are whitened
+// jointly: Cov r = G Cov(h) G^T with G = blockdiag([A^T; B^T], [A^T; B^T])
+// (camera-frame joints at the current estimate) and Cov(h) propagated from
+// the observation's axis covariance (calib/outline_plane_covariance.h); the
+// residual is L^-1 r / s0 with L L^T = Cov r and s0 a variance factor
+// re-estimated robustly from the whitened residuals. This weights the depth
+// direction (the difference of the two planes) by what it is really worth;
+// at the truth with the injected noise, (J^T J)^-1 of these residuals is the
+// Cramer-Rao bound of the design (CramerRaoBound below). Observations without
+// a covariance get one isotropic sigma_plane, re-estimated from the robust
+// spread (MAD) of their plane residuals. Lengths weigh sigma_q / sqrt(n) for
+// the mean of n readings. A Cauchy loss at 3 sigma (per residual; 3 sqrt 4 on
+// a whitened block of four) discounts the few bad outlines. Start: the
 // a priori plates and offsets, camera poses from the plane-based joint centres
 // (the 2T-equation linear system h_i.A = eps_i R) registered onto the a
 // priori base, effector poses by forward kinematics of the a priori model.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "calib/measurements.h"
 #include "calib/plate_from_distances.h"
@@ -32,8 +48,24 @@
 
 namespace sgcal {
 
+// How the plane residuals of a leg observation are weighted.
+enum class PlaneWeighting {
+  kAuto,        // covariance for observations whose covariance is the noise's own (simulated), isotropic for a
+                // detector's (measured on the default run: dX 0.093 mm whitened against 0.045 mm isotropic; the
+                // detector's u and M covariances lack their correlation and its outline errors are partly
+                // systematic, which whitening, trusting the depth more, amplifies)
+  kCovariance,  // whitened jointly by the covariance the observation carries (isotropic when it carries none)
+  kIsotropic,   // every plane residual alike, one robust sigma (sgcal before 2026-12)
+};
+const char* ToString(PlaneWeighting w);                                  // "auto", "covariance", "isotropic"
+std::optional<PlaneWeighting> ParsePlaneWeighting(const std::string& name);  // nothing for another word
+
 struct BundleAdjustmentOptions {
-  double encoder_sigma_m = 2e-6;   // leg-length residual weight (3 um uniform half-width / sqrt 3)
+  double encoder_sigma_m = 1.7320508075688772e-6;  // one reading's leg-length sigma (3 um uniform half-width / sqrt 3)
+  PlaneWeighting weighting = PlaneWeighting::kAuto;
+  // Scale the observations' covariances by a variance factor s0^2 re-estimated from the whitened residuals
+  // (median of |r|^2 over that of chi^2_4); false trusts them as given (the injected noise of simulate).
+  bool estimate_variance_factor = true;
   int max_iterations = 100;
   RobustLoss loss = RobustLoss::kCauchy;  // on the normalised residuals
   double loss_scale = 3.0;         // in sigmas
@@ -53,6 +85,8 @@ struct BundleAdjustmentSummary {
   double sigma_plane_m = 0.0;      // the weight used (robust spread of the previous pass)
   double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
   double outline_bias_rad = 0.0;   // b, estimated (0 when not estimated); times f gives pixels
+  double variance_factor = 1.0;    // s0 of the whitened residuals (1 when not estimated)
+  int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
   int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
   std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)
   IdentificationParameters identified;
@@ -64,6 +98,31 @@ struct BundleAdjustmentSummary {
 // solve fails.
 BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
                                                   const Platform& a_priori, const BundleAdjustmentOptions& options);
+
+// The Cramer-Rao bound of the ml problem for `measurements` that are noise-free
+// (the truth's outlines) but carry the covariances of the noise: ml started at
+// the truth `platform` with covariance weighting, the variance factor fixed at
+// 1, no robust loss, and `encoder_sigma_m` per reading; its std_m are the
+// bound's standard deviations (rank and condition in solve). InputError or
+// RunError as CalibrateBundleAdjustment.
+BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>& measurements, const Platform& platform,
+                                       double encoder_sigma_m);
+
+// The four plane residuals of one leg observation, whitened by W (4x4):
+// W (h_1.A - R, h_1.B - R, h_2.A + R, h_2.B + R) with A, B the leg's base and
+// effector joints in the camera frame (and the outline bias as above).
+struct LegPlanesResidual {
+  LegPlanesResidual(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W)
+      : joint_(joint), h_(h), R_(R), W_(W) {}
+  template <typename T>
+  bool operator()(const T* base_plate, const T* effector_plate, const T* camera, const T* effector, const T* bias,
+                  T* r) const;
+  static ceres::CostFunction* Create(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W);
+  int joint_;
+  std::array<Vec3, 2> h_;
+  double R_;
+  Eigen::Matrix4d W_;
+};
 
 // Residual functors (templated, for autodiff and the derivative tests).
 // Camera pose: angle-axis (3) + translation (3), p_c = R p_b + t.

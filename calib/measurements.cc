@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "calib/outline_plane_covariance.h"
 #include "scenes/errors.h"
 
 namespace sgcal {
@@ -15,6 +16,7 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
     Eigen::Matrix3d cu = Eigen::Matrix3d::Zero(), cm = Eigen::Matrix3d::Zero();
     Vec3 h1 = Vec3::Zero(), h2 = Vec3::Zero();
     int n = 0, nh = 0;
+    bool measured = false;
   };
   struct PoseAcc {
     PerLeg<double> q{};
@@ -45,6 +47,7 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
         a.h2 += o.h_camera[1].normalized();
         ++a.nh;
       }
+      a.measured = a.measured || o.measured.has_value();
       ++a.n;
     }
   }
@@ -67,9 +70,14 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
         am.u_covariance = a.cu / (static_cast<double>(a.n) * a.n);
         am.M_covariance = a.cm / (static_cast<double>(a.n) * a.n);
         am.shots = a.n;
+        am.from_detector = a.measured;
         if (a.nh == a.n) {
           am.h = {a.h1.normalized(), a.h2.normalized()};
           am.has_h = true;
+          if (const auto c = OutlinePlaneCovariance(am.u, am.M, am.h, am.u_covariance, am.M_covariance)) {
+            am.h_covariance = *c;
+            am.has_h_covariance = true;
+          }
         }
         m.legs[j] = am;
       }

@@ -28,6 +28,11 @@ struct AxisMeasurement {
   // mean over the shots, when the observations carry them.
   std::array<Vec3, 2> h{Vec3::Zero(), Vec3::Zero()};
   bool has_h = false;
+  // Cov([h_1; h_2]) propagated from u_covariance and M_covariance (calib/outline_plane_covariance.h),
+  // when the observations carry both normals and a covariance.
+  Eigen::Matrix<double, 6, 6> h_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  bool has_h_covariance = false;
+  bool from_detector = false;  // some shot carries what a detector measured (LegAxisObservation::measured)
   int shots = 0;
 };
 

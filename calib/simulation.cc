@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "calib/bundle_adjustment.h"
 #include "calib/evaluation.h"
 #include "scenes/leg_projection.h"
 #include "scenes/errors.h"
@@ -68,21 +69,23 @@ namespace {
 // direction u, camera frame) with noise on psi, theta (u), x, z (M_LS) and
 // x, y, z (M_SVD), covariances to match, and outlines consistent with the
 // noisy axis (for complete files).
+// With `noisy` false, the true axis with the same covariances (for the Cramer-Rao bound).
 LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, const Camera& cam, double radius_m, double s_psi,
-                             double s_theta, const SimulationOptions& o, Rng& axis_rng) {
+                             double s_theta, const SimulationOptions& o, Rng& axis_rng, bool noisy) {
+  const auto normal = [&] { return noisy ? axis_rng.Normal() : 0.0; };
   LegAxisObservation ob;
   ob.leg = leg;
   const double psi = std::atan2(u.y(), u.x()), theta = std::asin(std::clamp(u.z(), -1.0, 1.0));
-  const double dpsi = s_psi * axis_rng.Normal(), dtheta = s_theta * axis_rng.Normal();
+  const double dpsi = s_psi * normal(), dtheta = s_theta * normal();
   ob.u_camera = DirectionFromAngles(psi + dpsi, theta + dtheta);
   const Vec3 a = std::cos(theta) * Vec3(-std::sin(psi), std::cos(psi), 0.0);
   const Vec3 b(-std::sin(theta) * std::cos(psi), -std::sin(theta) * std::sin(psi), std::cos(theta));
   ob.u_covariance = s_psi * s_psi * a * a.transpose() + s_theta * s_theta * b * b.transpose();
   const Vec3 M_svd = A - A.dot(u) * u;
-  ob.M_svd = M_svd + Vec3(o.noise.x_msvd_m * axis_rng.Normal(), o.noise.y_msvd_m * axis_rng.Normal(),
-                          o.noise.z_msvd_m * axis_rng.Normal());
+  ob.M_svd = M_svd + Vec3(o.noise.x_msvd_m * normal(), o.noise.y_msvd_m * normal(),
+                          o.noise.z_msvd_m * normal());
   ob.M_svd_covariance = Vec3(o.noise.x_msvd_m, o.noise.y_msvd_m, o.noise.z_msvd_m).cwiseAbs2().asDiagonal();
-  const double nx = axis_rng.Normal(), nz = axis_rng.Normal();
+  const double nx = normal(), nz = normal();
   if (std::abs(u.y()) > 1e-9) {
     const Vec3 M_ls = A - (A.y() / u.y()) * u;
     ob.M_ls = Vec3(M_ls.x() + o.noise.x_mls_m * nx, 0.0, M_ls.z() + o.noise.z_mls_m * nz);
@@ -100,7 +103,7 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, const Camera
 // Every placement, pose and shot of the trial: encoder readings with uniform
 // noise, each observed leg through NoisyAxis.
 ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& o,
-                                  Rng& axis_rng, Rng& enc_rng) {
+                                  Rng& axis_rng, Rng& enc_rng, bool noisy = true) {
   const Platform& truth = scene.platform;
   const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
   const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
@@ -119,12 +122,13 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
         f.pose_index = static_cast<int>(k);
         f.shot_index = shot;
         for (size_t j = 0; j < 6; ++j)
-          f.encoder_readings_m[j] = legs.encoder_m[j] + enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m);
+          f.encoder_readings_m[j] =
+              legs.encoder_m[j] + (noisy ? enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m) : 0.0);
         for (int leg : cam.observed_legs) {
           const size_t j = static_cast<size_t>(leg - 1);
           f.legs.push_back(NoisyAxis(leg, T_camera_base * truth.A_in_base(leg - 1),
                                      T_camera_base.linear() * legs.u_in_base[j], cam, truth.leg().radius_m, s_psi,
-                                     s_theta, o, axis_rng));
+                                     s_theta, o, axis_rng, noisy));
         }
         set.frames.push_back(std::move(f));
       }
@@ -148,7 +152,12 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
     r.observations = InjectObservations(scene, poses, o, axis_rng, enc_rng);
     const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");
-    r.calibration = Calibrate(grouped, *r.a_priori, o.calibration);
+    // One reading's sigma of the uniform encoder noise (floored for the bound: noise-free readings still need
+    // a finite weight); noise-free readings keep ml's own sigma, whose weights keep the solve well conditioned.
+    const double encoder_sigma_m = std::max(o.encoder_noise_m / std::sqrt(3.0), 1e-8);
+    CalibrationOptions calibration = o.calibration;
+    if (o.ml_encoder_sigma_from_noise && o.encoder_noise_m > 0.0) calibration.ml.encoder_sigma_m = encoder_sigma_m;
+    r.calibration = Calibrate(grouped, *r.a_priori, calibration);
     r.identified = r.calibration.identified;
     const auto readings = RandomAccuracyReadings(truth, TrialSeed(seed, kAccuracyStream, trial), o.accuracy_poses);
     const AccuracySummary before = EvaluateAccuracy(r.ground_truth, r.initial, truth, readings);
@@ -158,6 +167,17 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     r.position_error_after_m = after.mean_position_error_m;
     r.orientation_error_before_rad = before.mean_orientation_error_rad;
     r.orientation_error_after_rad = after.mean_orientation_error_rad;
+    if (o.cramer_rao) {
+      Rng no_rng(0, 0);
+      const ObservationSet exact = InjectObservations(scene, poses, o, no_rng, no_rng, false);
+      try {
+        const BundleAdjustmentSummary b =
+            CramerRaoBound(GroupByPose(exact, o.calibration.axis_point, "noise-free observations"), truth, encoder_sigma_m);
+        if (b.solve.rank == kNumParameters && b.std_m[0] > 0.0) r.crlb_std_m = b.std_m;
+      } catch (const std::exception&) {
+        // the bound needs outline normals and three legs per placement: left out
+      }
+    }
     r.ok = true;
   } catch (const std::exception& e) {
     r.ok = false;
@@ -175,7 +195,8 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
   ReadingSummary s;
   s.reading = o.reading;
   std::array<std::vector<double>, kNumParameters> gains;
-  std::array<double, kNumParameters> abs_err{};
+  std::array<double, kNumParameters> abs_err{}, sum_err{}, sum_sq{}, sum_pred_var{}, sum_crlb_var{};
+  int with_predicted = 0, with_crlb = 0;
   // Trials run in parallel; they are consumed in trial order (progress and callbacks on this thread).
   ParallelForOrdered(
       results.size(), o.threads, [&](size_t t) { results[t] = RunTrial(scene, seed, static_cast<int>(t), o); },
@@ -184,10 +205,29 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
         results[t] = TrialResult{};
         if (tr.ok) {
           ++s.trials_ok;
+          TrialRecord rec;
+          rec.trial = tr.trial;
+          rec.ok = true;
+          const bool predicted = tr.calibration.ml && tr.calibration.ml->std_m[0] > 0.0;
+          with_predicted += predicted;
+          with_crlb += tr.crlb_std_m.has_value();
           for (int i = 0; i < kNumParameters; ++i) {
-            gains[static_cast<size_t>(i)].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
-            abs_err[static_cast<size_t>(i)] += std::abs(tr.identified[i] - tr.ground_truth[i]);
+            const size_t k = static_cast<size_t>(i);
+            gains[k].push_back(CalibrationGain(tr.identified[i], tr.initial[i], tr.ground_truth[i]));
+            const double e = tr.identified[i] - tr.ground_truth[i];
+            rec.error_m[k] = e;
+            abs_err[k] += std::abs(e);
+            sum_err[k] += e;
+            sum_sq[k] += e * e;
+            if (predicted) sum_pred_var[k] += tr.calibration.ml->std_m[k] * tr.calibration.ml->std_m[k];
+            if (tr.crlb_std_m) sum_crlb_var[k] += (*tr.crlb_std_m)[k] * (*tr.crlb_std_m)[k];
           }
+          if (predicted) rec.predicted_std_m = tr.calibration.ml->std_m;
+          rec.crlb_std_m = tr.crlb_std_m;
+          rec.accuracy_ok = tr.accuracy_ok;
+          rec.position_error_after_m = tr.position_error_after_m;
+          rec.orientation_error_after_rad = tr.orientation_error_after_rad;
+          s.trials.push_back(rec);
           if (tr.accuracy_ok) {
             s.position_error_before_m += tr.position_error_before_m;
             s.position_error_after_m += tr.position_error_after_m;
@@ -198,6 +238,10 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
           }
         } else {
           ++s.trials_failed;
+          TrialRecord rec;
+          rec.trial = tr.trial;
+          rec.error = tr.error;
+          s.trials.push_back(rec);
           if (s.failures.size() < 5) s.failures.push_back(fmt::format("trial {}: {}", tr.trial, tr.error));
         }
         if (on_trial) on_trial(tr);
@@ -213,7 +257,19 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
       std::sort(g.begin(), g.end());
       s.parameters[i].median_gain = g.size() % 2 ? g[g.size() / 2] : 0.5 * (g[g.size() / 2 - 1] + g[g.size() / 2]);
       s.parameters[i].mean_abs_error_m = abs_err[i] / n;
+      ParameterStats& p = s.parameters[i];
+      p.bias_m = sum_err[i] / n;
+      const double mse = sum_sq[i] / n;
+      p.rms_error_m = std::sqrt(mse);
+      p.observed_std_m = s.trials_ok > 1 ? std::sqrt(std::max(0.0, (sum_sq[i] - n * p.bias_m * p.bias_m) / (n - 1))) : 0.0;
+      if (with_predicted == s.trials_ok) p.predicted_std_m = std::sqrt(sum_pred_var[i] / n);
+      if (with_crlb == s.trials_ok) {
+        p.crlb_std_m = std::sqrt(sum_crlb_var[i] / n);
+        p.efficiency = mse > 0.0 ? sum_crlb_var[i] / n / mse : 0.0;
+      }
     }
+    s.has_predicted_std = with_predicted == s.trials_ok;
+    s.has_crlb = with_crlb == s.trials_ok;
     const double na = std::max(1, s.trials_ok - s.accuracy_failed);
     s.position_error_before_m /= na;
     s.position_error_after_m /= na;

@@ -49,6 +49,13 @@ struct SimulationOptions {
   PerturbationOptions a_priori;     // 2 mm uniform
   int accuracy_poses = 10;          // random poses for eq. 13-14
   CalibrationOptions calibration;
+  // Also compute each trial's Cramer-Rao bound: the ml problem's (J^T J)^-1 at the truth, on the trial's
+  // noise-free outlines weighted by the injected noise (calib/bundle_adjustment.h's CramerRaoBound); one
+  // more solve per trial.
+  bool cramer_rao = false;
+  // Weight method ml's leg lengths by the injected encoder noise (sigma = half-width / sqrt 3 per reading)
+  // instead of calibration.ml.encoder_sigma_m.
+  bool ml_encoder_sigma_from_noise = true;
   int threads = 2;
   std::string Validate() const;
 };
@@ -62,12 +69,31 @@ struct TrialResult {
   double position_error_before_m = 0.0, position_error_after_m = 0.0;
   double orientation_error_before_rad = 0.0, orientation_error_after_rad = 0.0;
   CalibrationSummary calibration;
+  std::optional<std::array<double, kNumParameters>> crlb_std_m;  // when options.cramer_rao and it could be computed
   ObservationSet observations;             // the injected observations
   std::optional<Platform> a_priori;        // for --save-observations
 };
 
 struct ParameterStats {
   double mean_gain = 0.0, median_gain = 0.0, mean_abs_error_m = 0.0;
+  double bias_m = 0.0;            // mean of identified - true
+  double rms_error_m = 0.0;       // sqrt of the mean squared error
+  double observed_std_m = 0.0;    // sample standard deviation of the error over the trials
+  double predicted_std_m = 0.0;   // sqrt of the mean predicted variance (0 when the method predicts none)
+  double crlb_std_m = 0.0;        // sqrt of the mean Cramer-Rao variance (0 when not computed)
+  double efficiency = 0.0;        // crlb_std_m^2 / mean squared error (0 when not computed)
+};
+
+// One trial as simulation.json lists it.
+struct TrialRecord {
+  int trial = 0;
+  bool ok = false;
+  std::string error;
+  std::array<double, kNumParameters> error_m{};                      // identified - true
+  std::optional<std::array<double, kNumParameters>> predicted_std_m;  // the method's own
+  std::optional<std::array<double, kNumParameters>> crlb_std_m;
+  double position_error_after_m = 0.0, orientation_error_after_rad = 0.0;
+  bool accuracy_ok = false;
 };
 
 struct ReadingSummary {
@@ -79,6 +105,9 @@ struct ReadingSummary {
   double orientation_error_before_rad = 0.0, orientation_error_after_rad = 0.0;
   double seconds = 0.0;
   std::vector<std::string> failures;       // first few trial errors
+  bool has_predicted_std = false;          // every ok trial predicted its standard deviations
+  bool has_crlb = false;                   // every ok trial has its Cramer-Rao bound
+  std::vector<TrialRecord> trials;         // in trial order
 };
 
 // One trial, deterministic in (scene, seed, trial).

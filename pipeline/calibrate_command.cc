@@ -20,11 +20,12 @@ namespace sgcal {
 namespace {
 
 struct CalibrateArgs {
-  std::string observations, scene_file, out, axis_point = "ls", loss = "none", method = "paper";
+  std::string observations, scene_file, out, axis_point = "ls", loss = "none", method = "paper",
+              ml_weighting = "auto";
   double loss_scale_um = 100.0;
   int max_iterations = 500;
   double outlier_threshold = 5.0;
-  bool full_report = false;
+  bool full_report = false, ml_outline_bias = false;
 };
 
 void RunCalibrate(const CalibrateArgs& a) {
@@ -37,6 +38,8 @@ void RunCalibrate(const CalibrateArgs& a) {
   o.solver.loss_scale_m = a.loss_scale_um * 1e-6;
   o.solver.max_iterations = a.max_iterations;
   o.joint_centre.outlier_threshold = a.outlier_threshold;
+  o.ml.weighting = *ParsePlaneWeighting(a.ml_weighting);
+  o.ml.estimate_outline_bias = a.ml_outline_bias;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
   LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
           scene.name, a.method, a.axis_point);
@@ -84,6 +87,14 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_option("--outlier-threshold", a->outlier_threshold,
                   "Eq. 6: axes farther than this many sigmas from the joint centre are reported and left out (default 5, 0 keeps all)")
       ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--ml-weighting", a->ml_weighting,
+                  "Method ml: weight each leg observation's four plane residuals jointly by the covariance the "
+                  "observations carry (covariance), all alike with one robust sigma (isotropic), or auto (the default: "
+                  "covariance for simulated observations, isotropic for a detector's; docs/calibration.md)")
+      ->check(CLI::IsMember({"auto", "covariance", "isotropic"}));
+  cmd->add_flag("--ml-outline-bias", a->ml_outline_bias,
+               "Method ml: also estimate one outline bias (the detected outlines sit b |X| inside the silhouette; "
+               "reported in urad as outline_bias_rad)");
   cmd->add_flag("--full-report", a->full_report, "Print every step's full report on stderr");
   cmd->callback([a] { RunCalibrate(*a); });
 }

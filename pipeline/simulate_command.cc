@@ -21,7 +21,7 @@ namespace {
 
 struct SimulateArgs {
   std::string scene_file, out, protocol = "paper", readings = "deg,rad", axis_point = "ls", save_observations,
-      methods = "paper";
+      methods = "paper", ml_weighting = "auto";
   std::optional<std::uint64_t> seed;
   int trials = 100, threads = 2;
   bool force = false;
@@ -35,6 +35,7 @@ void RunSimulate(const SimulateArgs& a) {
   o.simulation.trials = a.trials;
   o.simulation.threads = a.threads;
   o.simulation.calibration.axis_point = ParseAxisPoint(a.axis_point);
+  o.simulation.calibration.ml.weighting = *ParsePlaneWeighting(a.ml_weighting);
   if (std::string e = o.Validate(); !e.empty()) throw InputError("simulate: " + e);
   if (!a.save_observations.empty() &&
       (PathContains(a.out, a.save_observations) || PathContains(a.save_observations, a.out)))
@@ -75,6 +76,10 @@ void AddSimulateCommand(CLI::App& app) {
                   "under \"methods\" (default paper)");
   cmd->add_option("--axis-point", a->axis_point, "Axis point fed to eq. 6: ls (default, M_LS) or svd (M_SVD)")
       ->check(CLI::IsMember({"ls", "svd"}));
+  cmd->add_option("--ml-weighting", a->ml_weighting,
+                  "Method ml's plane residuals: auto (default; here the same as covariance: whitened by the injected "
+                  "noise) or isotropic (one robust sigma)")
+      ->check(CLI::IsMember({"auto", "covariance", "isotropic"}));
   cmd->add_option("--threads", a->threads, "Trials run in parallel (default 2); results do not depend on it")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--save-observations", a->save_observations,

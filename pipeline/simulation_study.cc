@@ -1,5 +1,6 @@
 #include "pipeline/simulation_study.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -18,16 +19,50 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+json PerParameter(const std::array<double, kNumParameters>& v) {
+  json o = json::object();
+  for (int i = 0; i < kNumParameters; ++i) o[ParameterNames()[static_cast<size_t>(i)]] = v[static_cast<size_t>(i)];
+  return o;
+}
+
+json TrialJson(const TrialRecord& t) {
+  json j = {{"trial", t.trial}, {"ok", t.ok}};
+  if (!t.ok) {
+    j["error"] = t.error;
+    return j;
+  }
+  j["error_m"] = PerParameter(t.error_m);
+  if (t.predicted_std_m) j["predicted_std_m"] = PerParameter(*t.predicted_std_m);
+  if (t.crlb_std_m) j["crlb_std_m"] = PerParameter(*t.crlb_std_m);
+  if (t.accuracy_ok) {
+    j["position_error_after_m"] = t.position_error_after_m;
+    j["orientation_error_after_rad"] = t.orientation_error_after_rad;
+  }
+  return j;
+}
+
 json ReadingJson(const ReadingSummary& r) {
   json params = json::object();
   for (int i = 0; i < kNumParameters; ++i) {
     const ParameterStats& p = r.parameters[static_cast<size_t>(i)];
-    params[ParameterNames()[static_cast<size_t>(i)]] = {{"mean_gain", p.mean_gain},
-                                                        {"median_gain", p.median_gain},
-                                                        {"mean_abs_error_m", p.mean_abs_error_m},
-                                                        {"paper_mean_gain", PaperTable2Gains()[static_cast<size_t>(i)]}};
+    json q = {{"mean_gain", p.mean_gain},
+              {"median_gain", p.median_gain},
+              {"mean_abs_error_m", p.mean_abs_error_m},
+              {"paper_mean_gain", PaperTable2Gains()[static_cast<size_t>(i)]},
+              {"bias_m", p.bias_m},
+              {"rms_error_m", p.rms_error_m},
+              {"observed_std_m", p.observed_std_m}};
+    if (r.has_predicted_std) q["predicted_std_m"] = p.predicted_std_m;
+    if (r.has_crlb) {
+      q["crlb_std_m"] = p.crlb_std_m;
+      q["efficiency"] = p.efficiency;
+    }
+    params[ParameterNames()[static_cast<size_t>(i)]] = q;
   }
+  json trials = json::array();
+  for (const TrialRecord& t : r.trials) trials.push_back(TrialJson(t));
   return {{"parameters", params},
+          {"per_trial", trials},
           {"accuracy",
            {{"position_error_before_m", r.position_error_before_m},
             {"position_error_after_m", r.position_error_after_m},
@@ -52,7 +87,15 @@ double XyGainDistance(const ReadingSummary& r) {
   return sum / n;
 }
 
-void SaveTrial(const fs::path& dir, const Scene& scene, const TrialResult& tr) {
+// The trial's files; the observations, scenes and truth once (first method), every method's calibration as
+// calibration_METHOD.json and the first's also as calibration.json.
+void SaveTrial(const fs::path& dir, const Scene& scene, const TrialResult& tr, bool first_method) {
+  const std::string method = ToString(tr.calibration.method);
+  if (!first_method) {
+    if (tr.ok) WriteTextFileAtomic((dir / ("calibration_" + method + ".json")).string(),
+                                   CalibrationResultJson(tr.calibration).dump(2) + "\n");
+    return;
+  }
   fs::create_directories(dir);
   SaveObservations(tr.observations, (dir / "observations.json").string());
   WriteTextFileAtomic((dir / "truth.yaml").string(), SceneToYaml(scene));
@@ -65,7 +108,11 @@ void SaveTrial(const fs::path& dir, const Scene& scene, const TrialResult& tr) {
   const json gt = {{"format", "sgcal-calibration"}, {"version", 1}, {"method", "ground_truth"},
                    {"parameters", ParametersJson(tr.ground_truth)}};
   WriteTextFileAtomic((dir / "ground_truth.json").string(), gt.dump(2) + "\n");
-  if (tr.ok) WriteTextFileAtomic((dir / "calibration.json").string(), CalibrationResultJson(tr.calibration).dump(2) + "\n");
+  if (tr.ok) {
+    const std::string text = CalibrationResultJson(tr.calibration).dump(2) + "\n";
+    WriteTextFileAtomic((dir / "calibration.json").string(), text);
+    WriteTextFileAtomic((dir / ("calibration_" + method + ".json")).string(), text);
+  }
 }
 
 std::string Table(const std::vector<ReadingSummary>& summaries, const std::vector<std::string>& extra_lines,
@@ -113,8 +160,9 @@ SimulationStudyResult RunSimulationStudy(const Scene& scene, std::uint64_t seed,
   if (std::string e = options.Validate(); !e.empty()) throw InputError("simulate: " + e);
   SimulationStudyResult result;
   SimulationOptions o = options.simulation;
+  o.cramer_rao = true;
   json readings_json = json::object();
-  std::vector<std::string> extra_lines;
+  std::vector<std::string> extra_lines, efficiency_lines;
   for (AngleReading reading : options.readings) {
     o.reading = reading;
     const std::string reading_name = ToString(reading);
@@ -126,8 +174,9 @@ SimulationStudyResult RunSimulationStudy(const Scene& scene, std::uint64_t seed,
               o.trials, scene.name, reading_name, method, seed, o.threads);
       auto on_trial = [&](const TrialResult& tr) {
         if (!tr.ok) LogInfo("simulate: trial {} failed: {}", tr.trial, tr.error);
-        if (!options.observations_dir.empty() && mi == 0)
-          SaveTrial(fs::path(options.observations_dir) / reading_name / fmt::format("trial_{:03d}", tr.trial), scene, tr);
+        if (!options.observations_dir.empty())
+          SaveTrial(fs::path(options.observations_dir) / reading_name / fmt::format("trial_{:03d}", tr.trial), scene, tr,
+                    mi == 0);
       };
       const ReadingSummary s =
           RunSimulation(scene, seed, o, on_trial, FrameProgress("simulated (" + reading_name + ", " + method + ")"));
@@ -135,6 +184,22 @@ SimulationStudyResult RunSimulationStudy(const Scene& scene, std::uint64_t seed,
         throw RunError(fmt::format("simulate: every trial failed with Table 1 read in {} (method {}); first: {}",
                                    reading_name, method, s.failures.empty() ? "?" : s.failures.front()));
       per_method[method] = ReadingJson(s);
+      if (s.has_crlb) {
+        std::vector<double> eff, ratio;
+        for (const ParameterStats& p : s.parameters) {
+          eff.push_back(p.efficiency);
+          if (s.has_predicted_std && p.rms_error_m > 0) ratio.push_back(p.predicted_std_m / p.rms_error_m);
+        }
+        std::sort(eff.begin(), eff.end());
+        std::string line = fmt::format("{:<12} Cramer-Rao efficiency (CRLB / MSE) over the 30 parameters: median {:.2f}, "
+                                       "min {:.2f} (method {})",
+                                       "ours, " + reading_name, eff[eff.size() / 2], eff.front(), method);
+        if (!ratio.empty()) {
+          std::sort(ratio.begin(), ratio.end());
+          line += fmt::format("; predicted std / RMS error {:.2f}..{:.2f}", ratio.front(), ratio.back());
+        }
+        efficiency_lines.push_back(line);
+      }
       if (mi == 0) {
         result.first_method.push_back(s);
       } else {
@@ -170,6 +235,7 @@ SimulationStudyResult RunSimulationStudy(const Scene& scene, std::uint64_t seed,
                                   {"orientation_error_before_rad", 0.12}, {"orientation_error_after_rad", 0.018}}},
                        {"reproduces_paper", ToString(best)},
                        {"readings", readings_json}};
+  extra_lines.insert(extra_lines.end(), efficiency_lines.begin(), efficiency_lines.end());
   result.table = Table(result.first_method, extra_lines, best);
   return result;
 }

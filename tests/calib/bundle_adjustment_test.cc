@@ -1,0 +1,215 @@
+// Method ml's weighting and bound: the propagated covariance of the outline
+// planes against Monte Carlo, the whitened residual's derivatives, and on the
+// paper protocol, efficiency against the Cramer-Rao bound and predicted
+// against observed scatter.
+#include "calib/bundle_adjustment.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "calib/outline_plane_covariance.h"
+#include "calib/simulation.h"
+#include "scenes/default_scene.h"
+#include "scenes/random.h"
+
+namespace sgcal {
+namespace {
+
+Vec3 RandomUnit(Rng& rng) { return Vec3(rng.Normal(), rng.Normal(), rng.Normal()).normalized(); }
+
+// A leg axis in front of a camera: point M about 1 m away, direction mostly across the view.
+struct Axis {
+  Vec3 u, M;
+  double R;
+  std::array<Vec3, 2> h;
+};
+
+Axis RandomAxis(Rng& rng) {
+  Axis a;
+  a.M = Vec3(rng.Uniform(-0.3, 0.3), rng.Uniform(-0.3, 0.3), rng.Uniform(0.6, 1.4));
+  a.u = (Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-0.3, 0.3))).normalized();
+  a.R = rng.Uniform(0.005, 0.03);
+  // Reference sides: both on the +w side (the two distinct tangent planes; opposite sides would be one
+  // plane with its normal reversed).
+  const Vec3 m = a.M - a.M.dot(a.u) * a.u;
+  const Vec3 w = a.u.cross(m).normalized();
+  a.h = *TangentPlaneNormals(a.u, a.M, a.R, {w, w});
+  return a;
+}
+
+TEST(OutlinePlaneCovarianceTest, TangentPlanesSatisfyEquationFive) {
+  Rng rng(11, 0);
+  for (int t = 0; t < 50; ++t) {
+    const Axis a = RandomAxis(rng);
+    for (int i = 0; i < 2; ++i) {
+      const Vec3& h = a.h[static_cast<size_t>(i)];
+      EXPECT_NEAR(h.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(h.dot(a.u), 0.0, 1e-12);
+      // Every axis point X = M + s u: h.X = eps R.
+      for (double s : {-0.5, 0.0, 0.7}) EXPECT_NEAR(h.dot(a.M + s * a.u), (i == 0 ? 1 : -1) * a.R, 1e-12);
+    }
+    EXPECT_LT(std::abs(a.h[0].dot(a.h[1])), 1.0 - 1e-6);  // two planes, not one
+    EXPECT_FALSE(TangentPlaneNormals(a.u, Vec3(0, 0, 0.5 * a.R), a.R, a.h).has_value());  // centre inside
+  }
+}
+
+// First-order covariance against the sample covariance of the normals of
+// 20000 noisy axes (noise 1e-4 of the geometry: the linearisation error is
+// far below the sampling error, ~1.4 % of a variance at this size).
+TEST(OutlinePlaneCovarianceTest, MatchesMonteCarlo) {
+  Rng rng(12, 0);
+  for (int t = 0; t < 4; ++t) {
+    const Axis a = RandomAxis(rng);
+    const Vec3 su(2e-4, 1e-4, 3e-4), sM(1e-4, 2e-4, 1.5e-4);
+    const Eigen::Matrix3d Cu = su.cwiseAbs2().asDiagonal(), CM = sM.cwiseAbs2().asDiagonal();
+    const auto C = OutlinePlaneCovariance(a.u, a.M, a.h, Cu, CM);
+    ASSERT_TRUE(C.has_value());
+    Matrix6d S = Matrix6d::Zero();
+    Eigen::Matrix<double, 6, 1> mean = Eigen::Matrix<double, 6, 1>::Zero();
+    const int n = 20000;
+    std::vector<Eigen::Matrix<double, 6, 1>> xs;
+    for (int k = 0; k < n; ++k) {
+      const Vec3 du(su[0] * rng.Normal(), su[1] * rng.Normal(), su[2] * rng.Normal());
+      const Vec3 dM(sM[0] * rng.Normal(), sM[1] * rng.Normal(), sM[2] * rng.Normal());
+      const auto h = TangentPlaneNormals(a.u + du, a.M + dM, a.R, a.h);
+      ASSERT_TRUE(h.has_value());
+      Eigen::Matrix<double, 6, 1> x;
+      x << (*h)[0], (*h)[1];
+      xs.push_back(x);
+      mean += x / n;
+    }
+    for (const auto& x : xs) S += (x - mean) * (x - mean).transpose() / (n - 1);
+    // Compare in the covariance's own metric: the whitened sample covariance is I on its range.
+    Eigen::SelfAdjointEigenSolver<Matrix6d> eig(*C);
+    for (int k = 0; k < 6; ++k) {
+      const double lambda = eig.eigenvalues()(k);
+      if (lambda < 1e-6 * eig.eigenvalues()(5)) continue;  // the 2 dof the constraints remove
+      const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(k);
+      EXPECT_NEAR(v.dot(S * v) / lambda, 1.0, 0.06) << "trial " << t << " direction " << k;
+    }
+  }
+}
+
+TEST(LegPlanesResidualTest, MatchesNumericDerivativesAndPlaneResiduals) {
+  Rng rng(13, 0);
+  for (int t = 0; t < 5; ++t) {
+    std::vector<std::vector<double>> params = {std::vector<double>(12), std::vector<double>(12),
+                                               {0.1, -0.2, 0.3, 0.05, -0.1, 0.7}, {0.02, 0.01, -0.03, 0.0, 0.01, 0.3}, {1e-4}};
+    for (double& v : params[0]) v = 0.2 * rng.Uniform(-1, 1);
+    for (double& v : params[1]) v = 0.12 * rng.Uniform(-1, 1);
+    const std::array<Vec3, 2> h = {RandomUnit(rng), RandomUnit(rng)};
+    Eigen::Matrix4d W = Eigen::Matrix4d::Zero();
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k <= i; ++k) W(i, k) = (i == k ? 1e4 : 0.0) + 1e3 * rng.Uniform(-1, 1);
+    const int joint = 1 + t;
+    std::unique_ptr<ceres::CostFunction> cost(LegPlanesResidual::Create(joint, h, 0.01, W));
+    std::vector<double*> ptrs;
+    for (auto& p : params) ptrs.push_back(p.data());
+    double r[4];
+    std::vector<std::vector<double>> jac(params.size());
+    std::vector<double*> jptrs;
+    for (size_t b = 0; b < params.size(); ++b) jac[b].resize(4 * params[b].size()), jptrs.push_back(jac[b].data());
+    ASSERT_TRUE(cost->Evaluate(ptrs.data(), r, jptrs.data()));
+    // The raw residuals are the scalar functors' (W = I there).
+    std::unique_ptr<ceres::CostFunction> c1(LegPlanesResidual::Create(joint, h, 0.01, Eigen::Matrix4d::Identity()));
+    double raw[4];
+    ASSERT_TRUE(c1->Evaluate(ptrs.data(), raw, nullptr));
+    double base_1 = 0, eff_2 = 0;
+    PlaneOnBaseJointResidual(joint, h[0], 0.01, 1.0)(params[0].data(), params[2].data(), params[4].data(), &base_1);
+    PlaneOnEffectorJointResidual(joint, h[1], -0.01, 1.0)(params[1].data(), params[2].data(), params[3].data(),
+                                                          params[4].data(), &eff_2);
+    EXPECT_NEAR(raw[0], base_1, 1e-15);
+    EXPECT_NEAR(raw[3], eff_2, 1e-15);
+    for (int i = 0; i < 4; ++i) {
+      double w = 0;
+      for (int k = 0; k < 4; ++k) w += W(i, k) * raw[k];
+      EXPECT_NEAR(r[i], w, 1e-9 * std::max(1.0, std::abs(w)));
+    }
+    for (size_t b = 0; b < params.size(); ++b)
+      for (size_t k = 0; k < params[b].size(); ++k) {
+        const double x = params[b][k], step = 1e-6 * std::max(1.0, std::abs(x));
+        double rp[4], rm[4];
+        params[b][k] = x + step;
+        cost->Evaluate(ptrs.data(), rp, nullptr);
+        params[b][k] = x - step;
+        cost->Evaluate(ptrs.data(), rm, nullptr);
+        params[b][k] = x;
+        for (int i = 0; i < 4; ++i) {
+          const double numeric = (rp[i] - rm[i]) / (2 * step);
+          EXPECT_NEAR(jac[b][static_cast<size_t>(i) * params[b].size() + k], numeric,
+                      1e-5 * std::max(1.0, std::abs(numeric)))
+              << "block " << b << " parameter " << k << " residual " << i;
+        }
+      }
+  }
+}
+
+SimulationOptions Protocol(int trials) {
+  SimulationOptions o;
+  o.trials = trials;
+  o.cramer_rao = true;
+  o.calibration.method = CalibrationMethod::kMaximumLikelihood;
+  return o;
+}
+
+// The bound is (J^T J)^-1 of a problem linear in the noise at the truth:
+// doubling every standard deviation of the noise doubles it exactly.
+TEST(CramerRaoBoundTest, ScalesWithTheNoise) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o = Protocol(1);
+  const TrialResult a = RunTrial(scene, 5, 0, o);
+  AxisNoise& n = o.noise;
+  for (double* v : {&n.psi, &n.theta, &n.x_mls_m, &n.z_mls_m, &n.x_msvd_m, &n.y_msvd_m, &n.z_msvd_m}) *v *= 2.0;
+  o.encoder_noise_m *= 2.0;
+  const TrialResult b = RunTrial(scene, 5, 0, o);
+  ASSERT_TRUE(a.ok && b.ok && a.crlb_std_m && b.crlb_std_m) << a.error << b.error;
+  for (int i = 0; i < kNumParameters; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    EXPECT_GT((*a.crlb_std_m)[k], 1e-7);
+    EXPECT_NEAR((*b.crlb_std_m)[k] / (*a.crlb_std_m)[k], 2.0, 1e-4) << ParameterNames()[k];
+  }
+}
+
+double GeometricMean(const std::array<double, kNumParameters>& v) {
+  double s = 0;
+  for (double x : v) s += std::log(x);
+  return std::exp(s / kNumParameters);
+}
+
+// On the paper protocol (Table 1 in degrees), ml weighted by the injected
+// noise reaches the bound: efficiency CRLB / MSE near 1 for the 30 parameters,
+// and its predicted standard deviations match the observed scatter. With 60
+// trials a variance is known to sqrt(2/60) = 18 %, so each parameter is held
+// to [0.45, 2] and the geometric means over the 30 to 20 %. The isotropic
+// weighting (one sigma for all plane residuals) is far from the bound, which
+// shows the test can fail.
+TEST(CramerRaoBoundTest, MlIsEfficientOnThePaperProtocol) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o = Protocol(60);
+  const ReadingSummary s = RunSimulation(scene, 21, o);
+  ASSERT_EQ(s.trials_ok, 60);
+  ASSERT_TRUE(s.has_crlb && s.has_predicted_std);
+  std::array<double, kNumParameters> eff{}, ratio{};
+  for (int i = 0; i < kNumParameters; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const ParameterStats& p = s.parameters[k];
+    eff[k] = p.efficiency;
+    ratio[k] = p.predicted_std_m / p.rms_error_m;
+    EXPECT_GT(eff[k], 0.45) << ParameterNames()[k];
+    EXPECT_LT(eff[k], 2.0) << ParameterNames()[k];
+    EXPECT_GT(ratio[k], 0.67) << ParameterNames()[k];
+    EXPECT_LT(ratio[k], 1.5) << ParameterNames()[k];
+  }
+  EXPECT_NEAR(GeometricMean(eff), 1.0, 0.2);
+  EXPECT_NEAR(GeometricMean(ratio), 1.0, 0.2);
+
+  o.calibration.ml.weighting = PlaneWeighting::kIsotropic;
+  const ReadingSummary iso = RunSimulation(scene, 21, o);
+  std::array<double, kNumParameters> eff_iso{};
+  for (int i = 0; i < kNumParameters; ++i) eff_iso[static_cast<size_t>(i)] = iso.parameters[static_cast<size_t>(i)].efficiency;
+  EXPECT_LT(GeometricMean(eff_iso), 0.5);
+}
+
+}  // namespace
+}  // namespace sgcal
