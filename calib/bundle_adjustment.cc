@@ -268,13 +268,13 @@ std::optional<Eigen::Matrix4d> WhiteningMatrix(const AxisMeasurement& m, int joi
 // covariance (weights at the state on entry), and every pose's six leg lengths.
 void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const BundleAdjustmentOptions& o,
                   double sigma_plane, double s0, MlState& st, ceres::Problem& problem, BundleAdjustmentSummary* s,
-                  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>* whitened) {
+                  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>* whitened, int only_pose = -1) {
   s->plane_residuals = s->length_residuals = s->whitened_observations = 0;
   whitened->clear();
   for (size_t c = 0; c < measurements.size(); ++c)
     for (const PoseMeasurement& p : measurements[c].poses)
       for (int j = 1; j <= 6; ++j)
-        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]; m && (only_pose < 0 || p.pose_index == only_pose)) {
           Pose6& effector = st.effectors[p.pose_index];
           const bool whiten = o.weighting == PlaneWeighting::kCovariance ||
                               (o.weighting == PlaneWeighting::kAuto && !m->from_detector);
@@ -300,7 +300,7 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
           }
         }
   for (auto& [k, q] : st.mean_q)
-    for (int j = 1; j <= 6; ++j) {
+    for (int j = 1; j <= 6 && (only_pose < 0 || k == only_pose); ++j) {
       const double sigma_q = o.encoder_sigma_m / std::sqrt(static_cast<double>(std::max(1, st.readings[k])));
       problem.AddResidualBlock(LegLengthResidual::Create(j, q[static_cast<size_t>(j - 1)], 1.0 / sigma_q),
                                MakeLoss(o.loss, o.loss_scale), st.base.data(), st.eff.data(), st.q0.data(),
@@ -474,6 +474,79 @@ BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>&
   o.loss = RobustLoss::kNone;
   o.encoder_sigma_m = encoder_sigma_m;
   return CalibrateBundleAdjustment(measurements, platform, o);
+}
+
+std::map<int, Eigen::MatrixXd> PoseInformation(const std::vector<PlacementMeasurements>& measurements,
+                                               const Platform& platform, double encoder_sigma_m) {
+  BundleAdjustmentOptions o;
+  o.weighting = PlaneWeighting::kCovariance;
+  o.loss = RobustLoss::kNone;
+  o.encoder_sigma_m = encoder_sigma_m;
+  const IdentificationParameters truth = ParametersFromPlatform(platform);
+  MlState st;
+  st.R = platform.leg().radius_m;
+  st.base = PlateParametersFromJoints(truth.A_in_base_id());
+  st.eff = PlateParametersFromJoints(truth.B_in_effector_id());
+  for (size_t j = 0; j < 6; ++j) st.q0[j] = truth.q0_m()[j];
+  st.cameras = InitialCameraPoses(measurements, truth.A_in_base_id(), st.R);  // exact on exact outlines
+  InitialEffectorPoses(measurements, truth, platform, &st);
+  const int n_theta = 30 + 6 * static_cast<int>(st.cameras.size());
+  std::map<int, Eigen::MatrixXd> out;
+  for (auto& [k, effector] : st.effectors) {
+    ceres::Problem problem;
+    BundleAdjustmentSummary s;
+    std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
+    AddResiduals(measurements, o, 20e-6, 1.0, st, problem, &s, &whitened, k);
+    if (s.whitened_observations * 4 != s.plane_residuals)
+      throw InputError(fmt::format("pose information: pose {} has observations without a covariance", k));
+    // Columns: base 12, effector plate 12, q0 6, every camera 6 (zero where the pose has none), this effector 6.
+    std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.q0.data()};
+    std::vector<int> offsets = {0, 12, 24};
+    for (size_t c = 0; c < st.cameras.size(); ++c)
+      if (problem.HasParameterBlock(st.cameras[c].data())) {
+        blocks.push_back(st.cameras[c].data());
+        offsets.push_back(30 + 6 * static_cast<int>(c));
+      }
+    blocks.push_back(effector.data());
+    offsets.push_back(n_theta);
+    ceres::Problem::EvaluateOptions eo;
+    eo.parameter_blocks = blocks;
+    eo.apply_loss_function = false;
+    ceres::CRSMatrix crs;
+    double cost = 0.0;
+    if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) throw RunError("pose information: evaluation failed");
+    std::vector<int> column(static_cast<size_t>(crs.num_cols));
+    for (size_t b = 0, col = 0; b < blocks.size(); ++b)
+      for (int i = 0; i < problem.ParameterBlockSize(blocks[b]); ++i) column[col++] = offsets[b] + i;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, n_theta + 6);
+    for (int row = 0; row < crs.num_rows; ++row)
+      for (int q = crs.rows[static_cast<size_t>(row)]; q < crs.rows[static_cast<size_t>(row) + 1]; ++q)
+        J(row, column[static_cast<size_t>(crs.cols[static_cast<size_t>(q)])]) = crs.values[static_cast<size_t>(q)];
+    const Eigen::MatrixXd H = J.transpose() * J;
+    const Eigen::MatrixXd Hee = H.bottomRightCorner(6, 6);
+    const Eigen::MatrixXd Hte = H.topRightCorner(n_theta, 6);
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(Hee);
+    out[k] = H.topLeftCorner(n_theta, n_theta) - Hte * ldlt.solve(Hte.transpose());
+  }
+  return out;
+}
+
+std::optional<std::array<double, kNumParameters>> BoundFromInformation(const Eigen::MatrixXd& information,
+                                                                       double* log_det) {
+  const long n = information.rows();
+  const Eigen::MatrixXd Fpp = information.topLeftCorner(30, 30), Fpc = information.topRightCorner(30, n - 30),
+                        Fcc = information.bottomRightCorner(n - 30, n - 30);
+  Eigen::LDLT<Eigen::MatrixXd> cc(Fcc);
+  if (cc.info() != Eigen::Success || !(cc.vectorD().minCoeff() > 0.0)) return std::nullopt;
+  const Eigen::MatrixXd F = Fpp - Fpc * cc.solve(Fpc.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(F);
+  const Eigen::VectorXd ev = eig.eigenvalues();
+  if (!(ev(0) > 1e-12 * ev(29))) return std::nullopt;
+  if (log_det) *log_det = ev.array().log().sum();
+  const Eigen::MatrixXd C = eig.eigenvectors() * ev.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  std::array<double, kNumParameters> std_m{};
+  for (int i = 0; i < 30; ++i) std_m[static_cast<size_t>(i)] = std::sqrt(C(i, i));
+  return std_m;
 }
 
 }  // namespace sgcal

@@ -36,6 +36,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,6 +108,22 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
 // RunError as CalibrateBundleAdjustment.
 BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>& measurements, const Platform& platform,
                                        double encoder_sigma_m);
+
+// Per platform pose of `measurements` (noise-free outlines of `platform` with
+// the noise's covariance, as for CramerRaoBound): the Fisher information its
+// whitened residuals give on (the 30 parameters, then every camera pose as
+// angle-axis + translation), size 30 + 6 L, its own effector pose eliminated
+// (Schur complement). Information adds over poses; BoundFromInformation
+// eliminates the cameras from a sum. InputError when an observation has no
+// covariance.
+std::map<int, Eigen::MatrixXd> PoseInformation(const std::vector<PlacementMeasurements>& measurements,
+                                               const Platform& platform, double encoder_sigma_m);
+
+// The bound's standard deviations of the 30 parameters from a summed
+// information (cameras eliminated), and log det of its 30 x 30 information
+// (the D-optimality index); nothing when it is singular.
+std::optional<std::array<double, kNumParameters>> BoundFromInformation(const Eigen::MatrixXd& information,
+                                                                       double* log_det = nullptr);
 
 // The four plane residuals of one leg observation, whitened by W (4x4):
 // W (h_1.A - R, h_1.B - R, h_2.A + R, h_2.B + R) with A, B the leg's base and

@@ -139,6 +139,11 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
 
 }  // namespace
 
+ObservationSet ExactObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& o) {
+  Rng no_rng(0, 0);
+  return InjectObservations(scene, poses, o, no_rng, no_rng, false);
+}
+
 TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const SimulationOptions& o) {
   TrialResult r;
   r.trial = trial;
@@ -168,8 +173,7 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     r.orientation_error_before_rad = before.mean_orientation_error_rad;
     r.orientation_error_after_rad = after.mean_orientation_error_rad;
     if (o.cramer_rao) {
-      Rng no_rng(0, 0);
-      const ObservationSet exact = InjectObservations(scene, poses, o, no_rng, no_rng, false);
+      const ObservationSet exact = ExactObservations(scene, poses, o);
       try {
         const BundleAdjustmentSummary b =
             CramerRaoBound(GroupByPose(exact, o.calibration.axis_point, "noise-free observations"), truth, encoder_sigma_m);

@@ -110,6 +110,11 @@ struct ReadingSummary {
   std::vector<TrialRecord> trials;         // in trial order
 };
 
+// The observations the paper protocol makes at `poses` (every placement, every
+// shot, every observed leg), noise-free but carrying the noise's covariances:
+// what the Cramer-Rao bound and pose selection are computed on.
+ObservationSet ExactObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& options);
+
 // One trial, deterministic in (scene, seed, trial).
 TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const SimulationOptions& options);
 

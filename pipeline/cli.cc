@@ -11,6 +11,7 @@
 
 #include "pipeline/calibrate_command.h"
 #include "pipeline/compare_command.h"
+#include "pipeline/plan_poses_command.h"
 #include "pipeline/detect_command.h"
 #include "pipeline/import_command.h"
 #include "pipeline/log.h"
@@ -97,6 +98,7 @@ int RunCli(int argc, char** argv) {
 #endif
   AddCompareCommand(app);
   AddSimulateCommand(app);
+  AddPlanPosesCommand(app);
   AddTypeChecks(app);
 
   // The first word that is not a top-level flag must be a sub-command: say which it is not.

@@ -21,7 +21,7 @@ sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_te
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES
   vision/cylinder_axis_test.cc vision/line_fit_test.cc vision/subpixel_edges_test.cc)
 sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc
-                 calib/bundle_adjustment_test.cc)
+                 calib/bundle_adjustment_test.cc calib/pose_selection_test.cc)
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
@@ -85,6 +85,10 @@ add_test(NAME cli.calibrate_missing_file COMMAND ${CLI_TEST} 2 "no-such.json: ca
 add_test(NAME cli.simulate_bad_readings COMMAND ${CLI_TEST} 2 "--readings: expected deg or rad, got 'grad'" --
          ${SGCAL_BIN} simulate --readings grad --out ${CMAKE_CURRENT_BINARY_DIR}/sim_bad)
 
+add_test(NAME cli.plan_poses_bad_count COMMAND ${CLI_TEST} 2 "plan-poses: count: expected 1..20 (the candidates), got 50" --
+         ${SGCAL_BIN} plan-poses --count 50 --candidates 20 --out ${CMAKE_CURRENT_BINARY_DIR}/plan_bad.yaml)
+# Planned poses: a scene with the explicit plan, deterministic, usable by simulate (tests/plan_poses_roundtrip.sh).
+add_test(NAME cli.plan_poses_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plan_poses_roundtrip.sh ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/plan_roundtrip)
 # The paper's simulation, saved observations re-identified by `sgcal calibrate` (tests/simulate_roundtrip.sh).
 add_test(NAME cli.simulate_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/simulate_roundtrip.sh ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/sim_roundtrip)
 

@@ -1,0 +1,75 @@
+// Pose selection: the per-pose information adds up to the Cramer-Rao bound
+// computed on the whole design, and the chosen poses beat the paper's plan of
+// the same size on the bound they optimise.
+#include "calib/pose_selection.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "calib/bundle_adjustment.h"
+#include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/perturbation.h"
+#include "scenes/pose_plan.h"
+
+namespace sgcal {
+namespace {
+
+// Information is additive over poses once each pose's effector pose is
+// eliminated: the bound from the summed PoseInformation equals the bound of
+// the ml problem solved on the whole design (CramerRaoBound), to 1e-6.
+TEST(PoseSelectionTest, PoseInformationAddsUpToTheBound) {
+  for (std::uint64_t seed : {3u, 4u}) {
+    Scene scene = DefaultScene();
+    scene.platform = PerturbPlatform(scene.platform, seed);  // non-planar joints
+    SimulationOptions o;
+    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, seed);
+    const auto grouped = GroupByPose(ExactObservations(scene, poses, o), AxisPoint::kLs, "test");
+    const double sigma_q = o.encoder_noise_m / std::sqrt(3.0);
+    const BundleAdjustmentSummary whole = CramerRaoBound(grouped, scene.platform, sigma_q);
+    const auto info = PoseInformation(grouped, scene.platform, sigma_q);
+    ASSERT_EQ(info.size(), poses.size());
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(info.begin()->second.rows(), info.begin()->second.cols());
+    for (const auto& [k, I] : info) sum += I;
+    const auto std_m = BoundFromInformation(sum);
+    ASSERT_TRUE(std_m.has_value());
+    for (int i = 0; i < kNumParameters; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      EXPECT_GT(whole.std_m[k], 0.0);
+      EXPECT_NEAR((*std_m)[k] / whole.std_m[k], 1.0, 1e-6) << ParameterNames()[k];
+    }
+  }
+}
+
+double GeometricMean(const std::array<double, kNumParameters>& v) {
+  double s = 0.0;
+  for (double x : v) s += std::log(x);
+  return std::exp(s / kNumParameters);
+}
+
+// The chosen poses have a larger D-index than the paper's plan of the same
+// size (they are chosen for it, from candidates that include such poses), and
+// a smaller bound; too many poses asked for is refused.
+TEST(PoseSelectionTest, BeatsThePaperPlanOnTheBound) {
+  for (std::uint64_t seed : {5u, 6u}) {
+    Scene scene = DefaultScene();
+    scene.platform = PerturbPlatform(scene.platform, seed);
+    PoseSelectionOptions o;
+    o.count = 12;
+    o.candidates = 300;
+    const PoseSelectionResult r = SelectPoses(scene, seed, o);
+    ASSERT_EQ(r.poses.size(), 12u);
+    EXPECT_GT(r.log_det, r.reference_log_det);
+    EXPECT_LT(r.GeometricMeanStd(), r.ReferenceGeometricMeanStd());
+    EXPECT_NEAR(r.GeometricMeanStd(), GeometricMean(r.std_m), 1e-15);
+    for (const Iso3& T : r.poses) EXPECT_EQ(WorkspaceViolation(scene.platform, T, scene.pose_plan.workspace), "");
+  }
+  PoseSelectionOptions bad;
+  bad.count = 50;
+  bad.candidates = 20;
+  EXPECT_THROW(SelectPoses(DefaultScene(), 1, bad), InputError);
+}
+
+}  // namespace
+}  // namespace sgcal
