@@ -390,10 +390,14 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
     if (ev(i) > tol) ++rank;
   step.rank = rank == ev.size() ? 30 : 30 - (static_cast<int>(ev.size()) - rank);
   step.condition = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : std::numeric_limits<double>::infinity();
-  if (rank != ev.size()) return;
   const Eigen::MatrixXd V = eig.eigenvectors();
+  if (rank != ev.size()) {
+    s->uncertainty = UncertaintyFromNullSpace(V.leftCols(ev.size() - rank), step.rank, step.condition);
+    return;
+  }
   const Eigen::MatrixXd Hinv = V * ev.cwiseInverse().asDiagonal() * V.transpose();
   for (int i = 0; i < 30; ++i) s->std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, Hinv(i, i)));
+  s->uncertainty = UncertaintyFromCovariance(Hinv.topLeftCorner(30, 30), step.rank, step.condition);
   for (double v : s->std_m) step.std_m.push_back(v);
 }
 

@@ -44,6 +44,7 @@
 #include <Eigen/Core>
 
 #include "calib/measurements.h"
+#include "calib/parameter_uncertainty.h"
 #include "calib/plate_from_distances.h"
 #include "scenes/identification.h"
 
@@ -90,6 +91,7 @@ struct BundleAdjustmentSummary {
   int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
   int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
   std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)
+  std::optional<ParameterUncertainty> uncertainty;  // covariance, correlations, least observable directions
   IdentificationParameters identified;
   std::string BriefReport() const;
 };

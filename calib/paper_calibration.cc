@@ -43,7 +43,10 @@ std::string CalibrationSummary::FullReport() const {
   std::string s = BriefReport() + "\n";
   if (ml) {
     s += "  " + ml->solve.FullReport();
-    s += fmt::format("  plane sigma used {:.2f} um\n", ml->sigma_plane_m * 1e6);
+    s += fmt::format("  weighting: {} leg observations whitened by their covariance (variance factor {:.3f}), the rest "
+                     "isotropic with plane sigma {:.2f} um\n",
+                     ml->whitened_observations, ml->variance_factor, ml->sigma_plane_m * 1e6);
+    if (ml->uncertainty) s += ml->uncertainty->Report();
     return s;
   }
   s += "Step 1, joint centres in the camera frames (eq. 6) and joint-clearance check:\n";
@@ -228,6 +231,9 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
     out["plane_rms_m"] = s.ml->plane_rms_m;
     out["length_rms_m"] = s.ml->length_rms_m;
     out["outline_bias_rad"] = s.ml->outline_bias_rad;
+    out["whitened_observations"] = s.ml->whitened_observations;
+    out["variance_factor"] = s.ml->variance_factor;
+    if (s.ml->uncertainty) out["uncertainty"] = s.ml->uncertainty->Json();
   }
   return out;
 }

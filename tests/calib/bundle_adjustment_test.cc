@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "calib/outline_plane_covariance.h"
+#include "calib/parameter_uncertainty.h"
 #include "calib/simulation.h"
 #include "scenes/default_scene.h"
 #include "scenes/random.h"
@@ -209,6 +210,69 @@ TEST(CramerRaoBoundTest, MlIsEfficientOnThePaperProtocol) {
   std::array<double, kNumParameters> eff_iso{};
   for (int i = 0; i < kNumParameters; ++i) eff_iso[static_cast<size_t>(i)] = iso.parameters[static_cast<size_t>(i)].efficiency;
   EXPECT_LT(GeometricMean(eff_iso), 0.5);
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// The uncertainty of an ml solve: covariance symmetric positive definite, its
+// diagonal the predicted standard deviations, correlations within [-1, 1] with
+// a unit diagonal, and the least observable direction's standard deviation the
+// largest eigenvalue's root, which is at least every single parameter's
+// (Rayleigh quotient on the unit vectors).
+TEST(ParameterUncertaintyTest, MlCovarianceIsConsistent) {
+  SimulationOptions o;
+  o.trials = 1;
+  o.calibration.method = CalibrationMethod::kMaximumLikelihood;
+  const TrialResult r = RunTrial(DefaultScene(), 8, 0, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.calibration.ml && r.calibration.ml->uncertainty);
+  const ParameterUncertainty& u = *r.calibration.ml->uncertainty;
+  EXPECT_EQ(u.rank, kNumParameters);
+  EXPECT_LT((u.covariance_m2 - u.covariance_m2.transpose()).norm(), 1e-12 * u.covariance_m2.norm());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(u.covariance_m2);
+  EXPECT_GT(eig.eigenvalues()(0), 0.0);
+  const auto s = u.std_m();
+  double worst = 0.0;
+  for (int i = 0; i < kNumParameters; ++i) {
+    EXPECT_NEAR(s[static_cast<size_t>(i)], r.calibration.ml->std_m[static_cast<size_t>(i)], 1e-15);
+    worst = std::max(worst, s[static_cast<size_t>(i)]);
+  }
+  ASSERT_EQ(u.least_observable.size(), 3u);
+  EXPECT_NEAR(u.least_observable[0].std_m, std::sqrt(eig.eigenvalues()(kNumParameters - 1)), 1e-15);
+  EXPECT_GE(u.least_observable[0].std_m, worst);
+  EXPECT_GE(u.least_observable[0].std_m, u.least_observable[1].std_m);
+  double norm2 = 0.0;
+  for (const auto& [name, w] : u.least_observable[0].components) norm2 += w * w;
+  EXPECT_LE(norm2, 1.0 + 1e-12);
+  EXPECT_GT(u.least_observable[0].components[0].second, 0.0);
+  const nlohmann::json j = u.Json();
+  for (int i = 0; i < kNumParameters; ++i) {
+    EXPECT_NEAR(j["correlation"][static_cast<size_t>(i)][static_cast<size_t>(i)].get<double>(), 1.0, 1e-12);
+    for (int k = 0; k < kNumParameters; ++k)
+      EXPECT_LE(std::abs(j["correlation"][static_cast<size_t>(i)][static_cast<size_t>(k)].get<double>()), 1.0 + 1e-12);
+  }
+  for (const CorrelatedPair& p : u.strongest_correlations) EXPECT_GE(std::abs(p.correlation), 0.5);
+}
+
+// A covariance with one known strong pair and one dominant direction is named as such.
+TEST(ParameterUncertaintyTest, NamesTheWorstDirectionAndPair) {
+  Eigen::MatrixXd C = 1e-10 * Eigen::MatrixXd::Identity(kNumParameters, kNumParameters);
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(kNumParameters);
+  v(24) = 0.8, v(2) = -0.6;  // q0_1 and z_A2
+  C += 1e-8 * v * v.transpose();
+  const ParameterUncertainty u = UncertaintyFromCovariance(C, kNumParameters, 10.0);
+  ASSERT_FALSE(u.strongest_correlations.empty());
+  EXPECT_EQ(u.strongest_correlations[0].a, ParameterNames()[2]);
+  EXPECT_EQ(u.strongest_correlations[0].b, ParameterNames()[24]);
+  EXPECT_LT(u.strongest_correlations[0].correlation, -0.9);
+  EXPECT_EQ(u.least_observable[0].components[0].first, ParameterNames()[24]);
+  EXPECT_NEAR(u.least_observable[0].components[0].second, 0.8, 1e-9);
+  EXPECT_NEAR(u.least_observable[0].components[1].second, -0.6, 1e-9);
+  EXPECT_NEAR(u.least_observable[0].std_m, std::sqrt(1e-8 + 1e-10), 1e-12);
 }
 
 }  // namespace
