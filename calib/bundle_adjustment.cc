@@ -421,12 +421,16 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   s.poses = static_cast<int>(st.effectors.size());
   // Three passes: the plane sigma and variance factor of the first are guesses (whitening at the a priori
   // state), the next two use the robust spread of the previous pass's residuals at its solution.
-  double sigma_plane = 20e-6, s0 = 1.0;
+  double sigma_plane = o.fixed_sigma_plane_m > 0.0 ? o.fixed_sigma_plane_m : 20e-6;
+  double s0 = o.fixed_variance_factor > 0.0 ? o.fixed_variance_factor : 1.0;
   ceres::Solver::Summary cs;
   std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
     AddResiduals(measurements, o, sigma_plane, s0, st, problem, &s, &whitened);
+    if (o.hold_parameters)
+      for (double* block : {st.base.data(), st.eff.data(), st.q0.data()})
+        if (problem.HasParameterBlock(block)) problem.SetParameterBlockConstant(block);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_SCHUR;
     so.max_num_iterations = o.max_iterations;
@@ -439,9 +443,10 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     s.sigma_plane_m = sigma_plane;
     s.variance_factor = s0;
     const double mad_sigma = MeasureResiduals(measurements, st, &s);
+    s.final_cost = cs.final_cost;
     if (pass < 2) {
-      sigma_plane = std::max(mad_sigma, 1e-9);
-      if (o.estimate_variance_factor) s0 = std::max(VarianceFactor(whitened, s0), 1e-6);
+      if (!(o.fixed_sigma_plane_m > 0.0)) sigma_plane = std::max(mad_sigma, 1e-9);
+      if (o.estimate_variance_factor && !(o.fixed_variance_factor > 0.0)) s0 = std::max(VarianceFactor(whitened, s0), 1e-6);
     }
     if (pass == 2) {
       StepSummary& step = s.solve;
@@ -454,7 +459,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
       step.converged = cs.termination_type == ceres::CONVERGENCE;
       step.termination = ceres::TerminationTypeToString(cs.termination_type);
       step.rms_m = s.plane_rms_m;
-      FillPredictedStd(problem, st, o, &s);
+      if (!o.hold_parameters) FillPredictedStd(problem, st, o, &s);
     }
     whitened.clear();  // its cost functions belong to this pass's problem
   }

@@ -68,6 +68,10 @@ struct BundleAdjustmentOptions {
   // Scale the observations' covariances by a variance factor s0^2 re-estimated from the whitened residuals
   // (median of |r|^2 over that of chi^2_4); false trusts them as given (the injected noise of simulate).
   bool estimate_variance_factor = true;
+  // For the consistency check (calib/consistency.h): keep the 30 parameters at the a priori model's (only the
+  // camera and effector poses move), and weigh with these instead of estimating (0: estimate).
+  bool hold_parameters = false;
+  double fixed_sigma_plane_m = 0.0, fixed_variance_factor = 0.0;
   int max_iterations = 100;
   RobustLoss loss = RobustLoss::kCauchy;  // on the normalised residuals
   double loss_scale = 3.0;         // in sigmas
@@ -88,6 +92,7 @@ struct BundleAdjustmentSummary {
   double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
   double outline_bias_rad = 0.0;   // b, estimated (0 when not estimated); times f gives pixels
   double variance_factor = 1.0;    // s0 of the whitened residuals (1 when not estimated)
+  double final_cost = 0.0;         // Ceres cost (robust loss included) of the last pass, at these weights
   int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
   int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
   std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)

@@ -78,7 +78,7 @@ void RunRun(const RunArgs& a) {
                                  e.what(), out.final_path().string()));
     }
   }
-  const RunMethodResult& first = r.methods.front();
+  const RunMethodResult& first = r.First();
   std::printf("method %s:\n%s", ToString(first.calibration.method),
               Table2Text(r.ground_truth, first.calibration.initial, first.calibration.identified).c_str());
   RunPlotScript("plot_figure5.py", {out.file("report.json"), out.file("figure5.png")});

@@ -93,14 +93,29 @@ std::string RunExperimentOptions::Validate() const {
   return "";
 }
 
+const RunMethodResult& RunExperimentResult::First() const {
+  for (const RunMethodResult& m : methods)
+    if (m.ok) return m;
+  return methods.front();
+}
+
 std::string RunExperimentResult::BriefReport() const {
   std::string s;
-  for (const RunMethodResult& m : methods)
+  for (const RunMethodResult& m : methods) {
+    if (!m.ok) {
+      s += fmt::format("{:<6} FAILED: {}\n", ToString(m.method), m.error);
+      continue;
+    }
     s += fmt::format("{:<6} dX (eq. 13, mean over {} random poses) {:.4f} -> {} mm, dE (eq. 14) {:.5f} -> {} rad\n",
                      ToString(m.calibration.method), m.after.poses, m.before.mean_position_error_m * 1e3,
                      m.after.poses ? fmt::format("{:.4f}", m.after.mean_position_error_m * 1e3) : "(FK failed)",
                      m.before.mean_orientation_error_rad,
                      m.after.poses ? fmt::format("{:.5f}", m.after.mean_orientation_error_rad) : "(FK failed)");
+  }
+  for (const RunMethodResult& m : methods)
+    if (m.ok)
+      s += fmt::format("{:<6} self-check (no truth needed): {}\n", ToString(m.method),
+                       m.check ? m.check->Verdict() : "not made: " + m.check_error);
   s += "(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n";
   s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s, calibrate {:.2f} s, total {:.1f} s\n",
                    detected.legs_ok, detected.legs, render_s, detect_s, calibrate_s, total_s);
@@ -175,25 +190,54 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   const std::vector<PlacementMeasurements> measurements =
       LoadMeasurements(observations, a_priori, o.axis_point, observations_name);
   json per_method = json::object();
+  std::optional<BundleAdjustmentSummary> free_fit;  // ml's fit, shared by every method's consistency check
+  bool first_ok = false;
   for (size_t mi = 0; mi < o.methods.size(); ++mi) {
     CalibrationOptions co;
     co.method = o.methods[mi];
     co.axis_point = o.axis_point;
+    const std::string method = ToString(co.method);
     RunMethodResult m;
-    m.calibration = Calibrate(measurements, a_priori.platform, co, observations_name);
+    m.method = co.method;
+    try {
+      m.calibration = Calibrate(measurements, a_priori.platform, co, observations_name);
+      m.ok = true;
+    } catch (const std::runtime_error& e) {
+      // One method failing (the paper's identifiability conditions, say) does not fail the others.
+      m.error = e.what();
+      LogInfo("run: method {} failed: {}", method, m.error);
+      per_method[method] = {{"method", method}, {"status", "failed"}, {"error", m.error}};
+      r.methods.push_back(std::move(m));
+      continue;
+    }
     LogDebug("{}", m.calibration.FullReport());
+    try {
+      if (m.calibration.ml && !free_fit) free_fit = *m.calibration.ml;
+      if (!free_fit) free_fit = CalibrateBundleAdjustment(measurements, a_priori.platform, co.ml);
+      m.check = CheckConsistency(measurements, a_priori.platform, m.calibration.identified, free_fit, co.ml);
+    } catch (const std::runtime_error& e) {
+      m.check_error = e.what();
+    }
     m.before = EvaluateAccuracy(r.ground_truth, m.calibration.initial, scene.platform, readings);
     m.after = EvaluateAccuracy(r.ground_truth, m.calibration.identified, scene.platform, readings);
     if (m.after.poses == 0)
-      LogInfo("run: method {}: forward kinematics of the identified model failed on every accuracy pose", ToString(co.method));
-    const json mj = MethodJson(r.ground_truth, m);
-    const std::string method = ToString(co.method);
-    WriteTextFileAtomic(File(out_dir, mi == 0 ? "calibration.json" : "calibration_" + method + ".json"),
+      LogInfo("run: method {}: forward kinematics of the identified model failed on every accuracy pose", method);
+    json mj = MethodJson(r.ground_truth, m);
+    mj["status"] = "ok";
+    mj["self_check"] = m.check ? m.check->Json() : json{{"error", m.check_error}};
+    mj["verdict"] = m.check ? m.check->Verdict() : "not checked: " + m.check_error;
+    WriteTextFileAtomic(File(out_dir, !first_ok ? "calibration.json" : "calibration_" + method + ".json"),
                         mj["calibration"].dump(2) + "\n");
-    if (mi == 0)
+    if (!first_ok)
       for (auto it = mj.begin(); it != mj.end(); ++it) r.report[it.key()] = it.value();
+    first_ok = true;
     per_method[method] = mj;
     r.methods.push_back(std::move(m));
+  }
+  if (!first_ok) {
+    std::string why;
+    for (const RunMethodResult& m : r.methods) why += fmt::format("{}method {}: {}", why.empty() ? "" : "; ", ToString(m.method), m.error);
+    throw RunError("run: every calibration method failed: " + why);
   }
   r.calibrate_s = Seconds(t0);
   r.report["methods"] = per_method;

@@ -16,11 +16,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "calib/consistency.h"
 #include "calib/evaluation.h"
 #include "calib/paper_calibration.h"
 #include "render/dataset.h"
@@ -46,14 +48,20 @@ struct RunExperimentOptions {
 };
 
 struct RunMethodResult {
+  CalibrationMethod method = CalibrationMethod::kPaper;
+  bool ok = false;
+  std::string error;                        // why the method failed (ok false)
   CalibrationSummary calibration;
   AccuracySummary before, after;
+  std::optional<ConsistencyCheck> check;    // the model against the data, no truth needed (calib/consistency.h)
+  std::string check_error;                  // why the check could not be made
 };
 
 struct RunExperimentResult {
   nlohmann::json report;           // what report.json holds
   IdentificationParameters ground_truth;
-  std::vector<RunMethodResult> methods;  // in the order asked for
+  std::vector<RunMethodResult> methods;  // in the order asked for; at least one ok
+  const RunMethodResult& First() const;  // the first that succeeded: the report's
   DatasetSummary rendered;
   DetectSummary detected;
   double render_s = 0.0, detect_s = 0.0, calibrate_s = 0.0, total_s = 0.0;

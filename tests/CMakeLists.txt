@@ -21,7 +21,8 @@ sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_te
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES
   vision/cylinder_axis_test.cc vision/line_fit_test.cc vision/subpixel_edges_test.cc)
 sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc
-                 calib/bundle_adjustment_test.cc calib/pose_selection_test.cc)
+                 calib/bundle_adjustment_test.cc calib/pose_selection_test.cc
+                 calib/consistency_test.cc)
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
@@ -117,6 +118,14 @@ if(SGCAL_BUILD_RENDER)
            ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8
            --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-baseline.json
            --out ${CMAKE_CURRENT_BINARY_DIR}/run_small)
+  # Each method's verdict from its own consistency with the data (no truth), checked against the truth's dX.
+  add_test(NAME cli.run_small_self_check COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_self_check.py
+           ${CMAKE_CURRENT_BINARY_DIR}/run_small/report.json)
+  set_tests_properties(cli.run_small_self_check PROPERTIES DEPENDS cli.run_small_expect)
+  # One method failing (the paper's eq. 8 with three legs per camera) does not fail the run: ml's result is reported.
+  add_test(NAME cli.run_one_method_fails COMMAND ${CLI_TEST} 0 "paper  FAILED: " --
+           ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-three-legs.yaml --shots 1 --samples 4
+           --out ${CMAKE_CURRENT_BINARY_DIR}/run_three_legs)
   add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
   set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)
   # Model-free cylinders against the truth: >= 80 % of the legs in view (measured 88 %), all oriented, median < 0.05 px.
