@@ -5,6 +5,7 @@
 #include <numbers>
 #include <chrono>
 
+#include <Eigen/Cholesky>
 #include <fmt/format.h>
 
 #include "calib/bundle_adjustment.h"
@@ -70,8 +71,22 @@ namespace {
 // x, y, z (M_SVD), covariances to match, and outlines consistent with the
 // noisy axis (for complete files).
 // With `noisy` false, the true axis with the same covariances (for the Cramer-Rao bound).
-LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, const Camera& cam, double radius_m, double s_psi,
-                             double s_theta, const SimulationOptions& o, Rng& axis_rng, bool noisy) {
+// The plane through the camera centre with h.A = a and h.B = c, on the side of `like`; nothing when none exists.
+std::optional<Vec3> PlaneThrough(const Vec3& A, const Vec3& B, double a, double c, const Vec3& like) {
+  Eigen::Matrix2d G;
+  G << A.dot(A), A.dot(B), A.dot(B), B.dot(B);
+  const Eigen::Vector2d ab = G.ldlt().solve(Eigen::Vector2d(a, c));
+  const Vec3 p = ab(0) * A + ab(1) * B;
+  const Vec3 n = A.cross(B).normalized();
+  const double g2 = 1.0 - p.squaredNorm();
+  if (!(g2 >= 0.0)) return std::nullopt;
+  const Vec3 h1 = p + std::sqrt(g2) * n, h2 = p - std::sqrt(g2) * n;
+  return (h1 - like).norm() < (h2 - like).norm() ? h1 : h2;
+}
+
+LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, double leg_length_m, const Camera& cam,
+                             double radius_m, double s_psi, double s_theta, const SimulationOptions& o, Rng& axis_rng,
+                             bool noisy) {
   const auto normal = [&] { return noisy ? axis_rng.Normal() : 0.0; };
   LegAxisObservation ob;
   ob.leg = leg;
@@ -96,6 +111,18 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, const Camera
                                   radius_m, -0.01, 0.01)) {
     ob.h_camera = {img->h_camera[0], img->h_camera[1]};
     ob.lines_px = {img->lines_px[0], img->lines_px[1]};
+    if (o.outline_bias_rad != 0.0) {
+      // The joints on the observed axis; each outline plane moved b |X| towards the axis at both.
+      const Vec3& M = ob.M(o.calibration.axis_point);
+      const Vec3 Ao = M + (A - M).dot(ob.u_camera) * ob.u_camera, Bo = Ao + leg_length_m * ob.u_camera;
+      for (int i = 0; i < 2; ++i) {
+        const double eps = i == 0 ? 1.0 : -1.0, b = o.outline_bias_rad;
+        if (const auto h = PlaneThrough(Ao, Bo, eps * (radius_m - b * Ao.norm()), eps * (radius_m - b * Bo.norm()),
+                                        ob.h_camera[static_cast<size_t>(i)]))
+          ob.h_camera[static_cast<size_t>(i)] = *h;
+      }
+      ob.lines_px.clear();  // the lines would have to be re-projected; calibration uses h
+    }
   }
   return ob;
 }
@@ -127,7 +154,8 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
         for (int leg : cam.observed_legs) {
           const size_t j = static_cast<size_t>(leg - 1);
           f.legs.push_back(NoisyAxis(leg, T_camera_base * truth.A_in_base(leg - 1),
-                                     T_camera_base.linear() * legs.u_in_base[j], cam, truth.leg().radius_m, s_psi,
+                                     T_camera_base.linear() * legs.u_in_base[j], legs.length_m[j], cam,
+                                     truth.leg().radius_m, s_psi,
                                      s_theta, o, axis_rng, noisy));
         }
         set.frames.push_back(std::move(f));

@@ -56,6 +56,9 @@ struct SimulationOptions {
   // Weight method ml's leg lengths by the injected encoder noise (sigma = half-width / sqrt 3 per reading)
   // instead of calibration.ml.encoder_sigma_m.
   bool ml_encoder_sigma_from_noise = true;
+  // A detector's outline bias to inject (rad, the model of BundleAdjustmentOptions::estimate_outline_bias):
+  // each outline plane sits b |X| closer to the axis at the leg's joints X, h.X = eps (R - b |X|). 0: none.
+  double outline_bias_rad = 0.0;
   int threads = 2;
   std::string Validate() const;
 };

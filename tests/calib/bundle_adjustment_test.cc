@@ -5,6 +5,7 @@
 #include "calib/bundle_adjustment.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -273,6 +274,49 @@ TEST(ParameterUncertaintyTest, NamesTheWorstDirectionAndPair) {
   EXPECT_NEAR(u.least_observable[0].components[0].second, 0.8, 1e-9);
   EXPECT_NEAR(u.least_observable[0].components[1].second, -0.6, 1e-9);
   EXPECT_NEAR(u.least_observable[0].std_m, std::sqrt(1e-8 + 1e-10), 1e-12);
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// An outline bias b (every outline plane b |X| closer to the axis, as a
+// detector that draws legs thin) injected on noise-free observations: ml with
+// b unknown gives b and the 30 parameters back exactly; with b ignored the
+// parameters absorb it (0.18 mm). b is identifiable here: the encoders fix
+// the scale that b |X| would otherwise trade against the radius R, and the
+// problem keeps full rank with a condition near the one without b.
+TEST(OutlineBiasTest, InjectedBiasIsRecovered) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o;
+  o.noise = AxisNoise{0, 0, 0, 0, 0, 0, 0};
+  o.encoder_noise_m = 0.0;
+  o.shots = 1;
+  o.outline_bias_rad = 3e-5;
+  o.calibration.method = CalibrationMethod::kMaximumLikelihood;
+  o.calibration.ml.estimate_outline_bias = true;
+  const TrialResult with = RunTrial(scene, 41, 0, o);
+  ASSERT_TRUE(with.ok) << with.error;
+  EXPECT_NEAR(with.calibration.ml->outline_bias_rad, 3e-5, 1e-11);
+  double worst = 0.0;
+  for (int i = 0; i < kNumParameters; ++i) worst = std::max(worst, std::abs(with.identified[i] - with.ground_truth[i]));
+  EXPECT_LT(worst, 1e-8);
+
+  o.calibration.ml.estimate_outline_bias = false;
+  const TrialResult without = RunTrial(scene, 41, 0, o);
+  ASSERT_TRUE(without.ok) << without.error;
+  double worst_without = 0.0;
+  for (int i = 0; i < kNumParameters; ++i)
+    worst_without = std::max(worst_without, std::abs(without.identified[i] - without.ground_truth[i]));
+  EXPECT_GT(worst_without, 1e-6);
+
+  // Identifiable: the problem with b unknown keeps full rank, at a condition close to the one without it.
+  EXPECT_EQ(with.calibration.ml->solve.rank, kNumParameters);
+  std::printf("condition with b unknown %.3g, with b known %.3g; error when b is ignored %.3g m\n",
+              with.calibration.ml->solve.condition, without.calibration.ml->solve.condition, worst_without);
+  EXPECT_LT(with.calibration.ml->solve.condition, 10.0 * without.calibration.ml->solve.condition);
 }
 
 }  // namespace
