@@ -52,10 +52,10 @@ namespace sgcal {
 
 // How the plane residuals of a leg observation are weighted.
 enum class PlaneWeighting {
-  kAuto,        // covariance for observations whose covariance is the noise's own (simulated), isotropic for a
-                // detector's (measured on the default run: dX 0.093 mm whitened against 0.045 mm isotropic; the
-                // detector's u and M covariances lack their correlation and its outline errors are partly
-                // systematic, which whitening, trusting the depth more, amplifies)
+  kAuto,        // covariance where it is trustworthy: simulated observations (the noise's own) and a detector's
+                // that carry h_camera_covariance (propagated from the lines: default run dX 0.028 mm against
+                // 0.045 mm isotropic); isotropic for a detector's with only axis covariances (which lack the u-M
+                // correlation: whitened by them the same run gives 0.093 mm)
   kCovariance,  // whitened jointly by the covariance the observation carries (isotropic when it carries none)
   kIsotropic,   // every plane residual alike, one robust sigma (sgcal before 2026-12)
 };

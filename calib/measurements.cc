@@ -15,8 +15,9 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
     Vec3 u = Vec3::Zero(), M = Vec3::Zero();
     Eigen::Matrix3d cu = Eigen::Matrix3d::Zero(), cm = Eigen::Matrix3d::Zero();
     Vec3 h1 = Vec3::Zero(), h2 = Vec3::Zero();
-    int n = 0, nh = 0;
+    int n = 0, nh = 0, nhc = 0;
     bool measured = false;
+    Eigen::Matrix<double, 6, 6> ch = Eigen::Matrix<double, 6, 6>::Zero();
   };
   struct PoseAcc {
     PerLeg<double> q{};
@@ -46,6 +47,10 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
         a.h1 += o.h_camera[0].normalized();
         a.h2 += o.h_camera[1].normalized();
         ++a.nh;
+        if (o.h_covariance) {
+          a.ch += *o.h_covariance;
+          ++a.nhc;
+        }
       }
       a.measured = a.measured || o.measured.has_value();
       ++a.n;
@@ -74,7 +79,11 @@ std::vector<PlacementMeasurements> GroupByPose(const ObservationSet& set, AxisPo
         if (a.nh == a.n) {
           am.h = {a.h1.normalized(), a.h2.normalized()};
           am.has_h = true;
-          if (const auto c = OutlinePlaneCovariance(am.u, am.M, am.h, am.u_covariance, am.M_covariance)) {
+          if (a.nhc == a.n) {  // the detector's own, from the lines: mean of n shots
+            am.h_covariance = a.ch / (static_cast<double>(a.n) * a.n);
+            am.has_h_covariance = true;
+            am.h_covariance_from_lines = true;
+          } else if (const auto c = OutlinePlaneCovariance(am.u, am.M, am.h, am.u_covariance, am.M_covariance)) {
             am.h_covariance = *c;
             am.has_h_covariance = true;
           }

@@ -28,11 +28,12 @@ struct AxisMeasurement {
   // mean over the shots, when the observations carry them.
   std::array<Vec3, 2> h{Vec3::Zero(), Vec3::Zero()};
   bool has_h = false;
-  // Cov([h_1; h_2]) propagated from u_covariance and M_covariance (calib/outline_plane_covariance.h),
-  // when the observations carry both normals and a covariance.
+  // Cov([h_1; h_2]): the observations' own (`h_covariance`, from the lines) when every shot has it, else
+  // propagated from u_covariance and M_covariance (calib/outline_plane_covariance.h).
   Eigen::Matrix<double, 6, 6> h_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   bool has_h_covariance = false;
   bool from_detector = false;  // some shot carries what a detector measured (LegAxisObservation::measured)
+  bool h_covariance_from_lines = false;  // h_covariance is the observations' own (propagated from the lines)
   int shots = 0;
 };
 

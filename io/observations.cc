@@ -40,6 +40,21 @@ LegAxisObservation ReadLeg(const JsonReader& r, const json& jl, const std::strin
   if (r.Has(jl, "u_camera_covariance")) o.u_covariance = r.Matrix3(jl["u_camera_covariance"], lp + ".u_camera_covariance");
   if (r.Has(jl, "M_svd_covariance")) o.M_svd_covariance = r.Matrix3(jl["M_svd_covariance"], lp + ".M_svd_covariance");
   if (r.Has(jl, "M_ls_covariance")) o.M_ls_covariance = r.Matrix3(jl["M_ls_covariance"], lp + ".M_ls_covariance");
+  if (r.Has(jl, "h_camera_covariance") && !jl["h_camera_covariance"].is_null()) {
+    const json& c = jl["h_camera_covariance"];
+    const std::string cp = lp + ".h_camera_covariance";
+    if (!c.is_array() || c.size() != 6) throw InputError(r.file, cp, "6 rows of 6 numbers", ShortJson(c));
+    Eigen::Matrix<double, 6, 6> m;
+    for (size_t i = 0; i < 6; ++i) {
+      if (!c[i].is_array() || c[i].size() != 6)
+        throw InputError(r.file, fmt::format("{}[{}]", cp, i), "6 numbers", ShortJson(c[i]));
+      for (size_t k = 0; k < 6; ++k)
+        m(static_cast<long>(i), static_cast<long>(k)) = r.Number(c[i][k], fmt::format("{}[{}][{}]", cp, i, k));
+    }
+    if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1e-300, m.cwiseAbs().maxCoeff()))
+      throw InputError(r.file, cp, "a symmetric matrix", "an asymmetric one");
+    o.h_covariance = m;
+  }
   for (auto [key, out] : {std::pair{"h_camera", &o.h_camera}, {"lines_px", &o.lines_px}}) {
     if (!r.Has(jl, key) || jl[key].is_null()) continue;
     const json& two = jl[key];
@@ -113,6 +128,15 @@ json LegJson(const LegAxisObservation& o) {
   l["u_camera_covariance"] = ToJson(o.u_covariance);
   l["M_svd_covariance"] = ToJson(o.M_svd_covariance);
   l["M_ls_covariance"] = ToJson(o.M_ls_covariance);
+  if (o.h_covariance) {
+    json rows = json::array();
+    for (long i = 0; i < 6; ++i) {
+      json row = json::array();
+      for (long k = 0; k < 6; ++k) row.push_back((*o.h_covariance)(i, k));
+      rows.push_back(row);
+    }
+    l["h_camera_covariance"] = rows;
+  }
   return l;
 }
 

@@ -63,6 +63,9 @@ struct LegAxisObservation {
   Eigen::Matrix3d M_ls_covariance = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d M_svd_covariance = Eigen::Matrix3d::Zero();
   std::vector<Vec3> h_camera;      // 2 interpretation-plane normals (empty when unknown)
+  // Cov([h_1; h_2]) (6 x 6) propagated from the lines' angle and offset uncertainties, with the
+  // correlation between the two planes' effect on u and M that the axis covariances above lose.
+  std::optional<Eigen::Matrix<double, 6, 6>> h_covariance;
   std::vector<Vec3> lines_px;      // 2 lines a u + b v + c = 0 (empty when unknown)
   // Per outline line, what the detector measured; nothing for simulated observations.
   std::optional<std::array<LineMeasurement, 2>> measured;

@@ -235,6 +235,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
     r.methods.push_back(std::move(m));
   }
   if (!first_ok) {
+    if (r.methods.size() == 1) throw RunError(r.methods.front().error);  // its own message, as it was
     std::string why;
     for (const RunMethodResult& m : r.methods) why += fmt::format("{}method {}: {}", why.empty() ? "" : "; ", ToString(m.method), m.error);
     throw RunError("run: every calibration method failed: " + why);

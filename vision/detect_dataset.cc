@@ -79,6 +79,7 @@ LegAxisObservation ToObservation(const LegObservation& obs) {
   o.u_covariance = obs.u_m_svd_covariance.topLeftCorner<3, 3>();
   o.M_svd_covariance = obs.u_m_svd_covariance.bottomRightCorner<3, 3>();
   o.M_ls_covariance = obs.m_ls_covariance;
+  if (!obs.h_covariance.isZero(0.0)) o.h_covariance = obs.h_covariance;
   return o;
 }
 

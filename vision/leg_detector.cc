@@ -120,14 +120,21 @@ Eigen::Vector3d Perturbed(const LineFit& f, double d_angle, double d_offset) {
 // Covariances of the axis from the lines' (angle, offset) uncertainties.
 void PropagateAxisCovariance(const Eigen::Matrix3d& Kt, double R, LegObservation* obs) {
   Eigen::Matrix<double, 9, 4> J = Eigen::Matrix<double, 9, 4>::Zero();
+  Eigen::Matrix<double, 6, 4> Jh = Eigen::Matrix<double, 6, 4>::Zero();  // [h_1; h_2] against the line parameters
   Eigen::Vector4d sigma(obs->lines[0].sigma_angle_rad, obs->lines[0].sigma_offset_px, obs->lines[1].sigma_angle_rad,
                         obs->lines[1].sigma_offset_px);
-  auto axis_of = [&](int param, double step) -> std::optional<Eigen::Matrix<double, 9, 1>> {
+  auto planes_of = [&](int param, double step) {
     std::array<Vec3, 2> h;
     for (int i = 0; i < 2; ++i) {
       const double da = param == 2 * i ? step : 0.0, dr = param == 2 * i + 1 ? step : 0.0;
       h[static_cast<size_t>(i)] = (Kt * Perturbed(obs->lines[static_cast<size_t>(i)], da, dr)).normalized();
+      // The sign of the measured normal (h_1.M = +R): Kt l is defined up to sign.
+      if (h[static_cast<size_t>(i)].dot(obs->h_camera[static_cast<size_t>(i)]) < 0.0) h[static_cast<size_t>(i)] *= -1.0;
     }
+    return h;
+  };
+  auto axis_of = [&](int param, double step) -> std::optional<Eigen::Matrix<double, 9, 1>> {
+    const std::array<Vec3, 2> h = planes_of(param, step);
     const auto a = AxisFromOutlines(h[0], h[1], R);
     if (!a || !a->M_ls) return std::nullopt;
     Eigen::Matrix<double, 9, 1> v;
@@ -139,11 +146,14 @@ void PropagateAxisCovariance(const Eigen::Matrix3d& Kt, double R, LegObservation
     const auto plus = axis_of(k, step), minus = axis_of(k, -step);
     if (!plus || !minus) return;
     J.col(k) = (*plus - *minus) / (2.0 * step);
+    const std::array<Vec3, 2> hp = planes_of(k, step), hm = planes_of(k, -step);
+    Jh.col(k) << (hp[0] - hm[0]) / (2.0 * step), (hp[1] - hm[1]) / (2.0 * step);
   }
   const Eigen::Matrix4d S = sigma.cwiseProduct(sigma).asDiagonal();
   const Eigen::Matrix<double, 9, 9> C = J * S * J.transpose();
   obs->u_m_svd_covariance = C.topLeftCorner<6, 6>();
   obs->m_ls_covariance = C.bottomRightCorner<3, 3>();
+  obs->h_covariance = Jh * S * Jh.transpose();
 }
 
 // Whether the sample of `clearance` at `along` px of a segment of length `len` is clear (all clear when empty).

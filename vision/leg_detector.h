@@ -105,6 +105,7 @@ struct LegObservation {
   // lines' (angle, offset) covariances by central differences (zero when unknown).
   Eigen::Matrix<double, 6, 6> u_m_svd_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   Eigen::Matrix3d m_ls_covariance = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 6, 6> h_covariance = Eigen::Matrix<double, 6, 6>::Zero();  // Cov([h_1; h_2]), 0 when unknown
 };
 
 // The image as an ideal pinhole camera with the same K would see it:

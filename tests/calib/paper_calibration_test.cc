@@ -264,6 +264,27 @@ TEST(ObservationsTest, SaveThenLoadKeepsEveryValue) {
       EXPECT_EQ(a.legs[l].h_camera.size(), b.legs[l].h_camera.size());
     }
   }
+  // The detector's plane covariance round-trips exactly; an asymmetric one is refused, naming the field.
+  ObservationSet with = r.observations;
+  Eigen::Matrix<double, 6, 6> C;
+  for (int i = 0; i < 6; ++i)
+    for (int k = 0; k < 6; ++k) C(i, k) = 1e-8 * (1.0 + i + k) + (i == k ? 1e-6 : 0.0);
+  with.frames[0].legs[0].h_covariance = C;
+  SaveObservations(with, path);
+  const ObservationSet again = LoadObservations(path);
+  ASSERT_TRUE(again.frames[0].legs[0].h_covariance.has_value());
+  EXPECT_EQ(*again.frames[0].legs[0].h_covariance, C);
+  EXPECT_FALSE(again.frames[0].legs[1].h_covariance.has_value());
+  C(0, 1) += 1e-7;
+  with.frames[0].legs[0].h_covariance = C;
+  SaveObservations(with, path);
+  try {
+    LoadObservations(path);
+    ADD_FAILURE() << "an asymmetric h_camera_covariance was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frames[0].legs[0].h_camera_covariance"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("symmetric"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -138,6 +138,21 @@ TEST(LegDetectorTest, PredictedAxisUncertaintyMatchesTheShotToShotScatter) {
       u_x[o.index].push_back(o.axis->u_camera.x());
       predicted_z[o.index] += std::sqrt(o.m_ls_covariance(2, 2)) / shots;
       predicted_u[o.index] += std::sqrt(o.u_m_svd_covariance(0, 0)) / shots;
+      // The planes' covariance (what calibration whitens with) and the axis's are the same first-order
+      // propagation: Cov u from Cov [h1; h2] through u = h1 x h2 / |h1 x h2| (eq. 4) gives u's back.
+      Eigen::Matrix<double, 3, 6> Ju;
+      for (int k = 0; k < 6; ++k) {
+        std::array<Vec3, 2> hp = {o.h_camera[0], o.h_camera[1]}, hm = hp;
+        const double step = 1e-7;
+        hp[static_cast<size_t>(k / 3)][k % 3] += step;
+        hm[static_cast<size_t>(k / 3)][k % 3] -= step;
+        Vec3 up = hp[0].cross(hp[1]).normalized(), um = hm[0].cross(hm[1]).normalized();
+        if (up.dot(o.axis->u_camera) < 0) up = -up;
+        if (um.dot(o.axis->u_camera) < 0) um = -um;
+        Ju.col(k) = (up - um) / (2 * step);
+      }
+      const Eigen::Matrix3d Cu = Ju * o.h_covariance * Ju.transpose(), Cu_axis = o.u_m_svd_covariance.topLeftCorner<3, 3>();
+      EXPECT_NEAR(Cu.trace() / Cu_axis.trace(), 1.0, 1e-3) << "leg " << o.index;
     }
   }
   auto stdev = [](const std::vector<double>& v) {
