@@ -277,7 +277,7 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
         if (const auto& m = p.legs[static_cast<size_t>(j - 1)]; m && (only_pose < 0 || p.pose_index == only_pose)) {
           Pose6& effector = st.effectors[p.pose_index];
           const bool whiten = o.weighting == PlaneWeighting::kCovariance ||
-                              (o.weighting == PlaneWeighting::kAuto && (!m->from_detector || m->h_covariance_from_lines));
+                              (o.weighting == PlaneWeighting::kAuto && !m->from_detector);
           if (whiten && m->has_h_covariance)
             if (const auto W = WhiteningMatrix(*m, j, st.cameras[c], effector, st)) {
               ceres::CostFunction* cost = LegPlanesResidual::Create(j, m->h, st.R, *W / s0);

@@ -52,10 +52,11 @@ namespace sgcal {
 
 // How the plane residuals of a leg observation are weighted.
 enum class PlaneWeighting {
-  kAuto,        // covariance where it is trustworthy: simulated observations (the noise's own) and a detector's
-                // that carry h_camera_covariance (propagated from the lines: default run dX 0.028 mm against
-                // 0.045 mm isotropic); isotropic for a detector's with only axis covariances (which lack the u-M
-                // correlation: whitened by them the same run gives 0.093 mm)
+  kAuto,        // covariance for simulated observations (their covariance is the noise's own), isotropic for a
+                // detector's: its line sigmas describe the random part of its error only, and whitening, which
+                // trusts the depth direction more, helps where that part dominates and hurts where systematic
+                // outline errors do (measured with h_camera_covariance: default run dX 0.045 -> 0.028 mm, but
+                // random scenes 2 and 3 of the suite 0.55 -> 0.93 mm and 0.069 -> 0.105 mm; docs/calibration.md)
   kCovariance,  // whitened jointly by the covariance the observation carries (isotropic when it carries none)
   kIsotropic,   // every plane residual alike, one robust sigma (sgcal before 2026-12)
 };
