@@ -116,8 +116,8 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, double leg_l
       const Vec3& M = ob.M(o.calibration.axis_point);
       const Vec3 Ao = M + (A - M).dot(ob.u_camera) * ob.u_camera, Bo = Ao + leg_length_m * ob.u_camera;
       for (int i = 0; i < 2; ++i) {
-        const double eps = i == 0 ? 1.0 : -1.0, b = o.outline_bias_rad;
-        if (const auto h = PlaneThrough(Ao, Bo, eps * (radius_m - b * Ao.norm()), eps * (radius_m - b * Bo.norm()),
+        const double eps = i == 0 ? 1.0 : -1.0, bias = o.outline_bias_rad;
+        if (const auto h = PlaneThrough(Ao, Bo, eps * (radius_m - bias * Ao.norm()), eps * (radius_m - bias * Bo.norm()),
                                         ob.h_camera[static_cast<size_t>(i)]))
           ob.h_camera[static_cast<size_t>(i)] = *h;
       }
