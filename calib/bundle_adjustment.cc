@@ -401,20 +401,38 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
   for (double v : s->std_m) step.std_m.push_back(v);
 }
 
+// The unknowns at `platform`'s plates and offsets, camera poses from the plane-based joint centres,
+// effector poses by its forward kinematics: ml's start (the a priori model) and, on exact outlines
+// with the truth, the truth itself (the bound's linearisation point).
+MlState StartingState(const std::vector<PlacementMeasurements>& measurements, const Platform& platform) {
+  const IdentificationParameters p = ParametersFromPlatform(platform);
+  MlState st;
+  st.R = platform.leg().radius_m;
+  st.base = PlateParametersFromJoints(p.A_in_base_id());
+  st.eff = PlateParametersFromJoints(p.B_in_effector_id());
+  for (size_t j = 0; j < 6; ++j) st.q0[j] = p.q0_m()[j];
+  st.cameras = InitialCameraPoses(measurements, p.A_in_base_id(), st.R);
+  InitialEffectorPoses(measurements, p, platform, &st);
+  return st;
+}
+
+// The bound's problem: covariance weights as given (variance factor 1), no robust loss.
+BundleAdjustmentOptions BoundOptions(double encoder_sigma_m) {
+  BundleAdjustmentOptions o;
+  o.weighting = PlaneWeighting::kCovariance;
+  o.estimate_variance_factor = false;
+  o.loss = RobustLoss::kNone;
+  o.encoder_sigma_m = encoder_sigma_m;
+  return o;
+}
+
 }  // namespace
 
 BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
                                                   const Platform& a_priori, const BundleAdjustmentOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (std::string e = o.Validate(); !e.empty()) throw InputError("ml options: " + e);
-  const IdentificationParameters initial = ParametersFromPlatform(a_priori);
-  MlState st;
-  st.R = a_priori.leg().radius_m;
-  st.base = PlateParametersFromJoints(initial.A_in_base_id());
-  st.eff = PlateParametersFromJoints(initial.B_in_effector_id());
-  for (size_t j = 0; j < 6; ++j) st.q0[j] = initial.q0_m()[j];
-  st.cameras = InitialCameraPoses(measurements, initial.A_in_base_id(), st.R);
-  InitialEffectorPoses(measurements, initial, a_priori, &st);
+  MlState st = StartingState(measurements, a_priori);
 
   BundleAdjustmentSummary s;
   s.placements = static_cast<int>(measurements.size());
@@ -477,28 +495,13 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
 
 BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>& measurements, const Platform& platform,
                                        double encoder_sigma_m) {
-  BundleAdjustmentOptions o;
-  o.weighting = PlaneWeighting::kCovariance;
-  o.estimate_variance_factor = false;
-  o.loss = RobustLoss::kNone;
-  o.encoder_sigma_m = encoder_sigma_m;
-  return CalibrateBundleAdjustment(measurements, platform, o);
+  return CalibrateBundleAdjustment(measurements, platform, BoundOptions(encoder_sigma_m));
 }
 
 std::map<int, Eigen::MatrixXd> PoseInformation(const std::vector<PlacementMeasurements>& measurements,
                                                const Platform& platform, double encoder_sigma_m) {
-  BundleAdjustmentOptions o;
-  o.weighting = PlaneWeighting::kCovariance;
-  o.loss = RobustLoss::kNone;
-  o.encoder_sigma_m = encoder_sigma_m;
-  const IdentificationParameters truth = ParametersFromPlatform(platform);
-  MlState st;
-  st.R = platform.leg().radius_m;
-  st.base = PlateParametersFromJoints(truth.A_in_base_id());
-  st.eff = PlateParametersFromJoints(truth.B_in_effector_id());
-  for (size_t j = 0; j < 6; ++j) st.q0[j] = truth.q0_m()[j];
-  st.cameras = InitialCameraPoses(measurements, truth.A_in_base_id(), st.R);  // exact on exact outlines
-  InitialEffectorPoses(measurements, truth, platform, &st);
+  const BundleAdjustmentOptions o = BoundOptions(encoder_sigma_m);
+  MlState st = StartingState(measurements, platform);  // the truth, exactly, on exact outlines
   const int n_theta = 30 + 6 * static_cast<int>(st.cameras.size());
   std::map<int, Eigen::MatrixXd> out;
   for (auto& [k, effector] : st.effectors) {
