@@ -19,6 +19,7 @@
 #include "pipeline/simulate_command.h"
 #include "scenes/errors.h"
 #if SGCAL_HAVE_RENDER
+#include "pipeline/dataset_command.h"
 #include "pipeline/evaluate_detector_command.h"
 #include "pipeline/render_command.h"
 #include "pipeline/run_command.h"
@@ -99,6 +100,9 @@ int RunCli(int argc, char** argv) {
   AddCompareCommand(app);
   AddSimulateCommand(app);
   AddPlanPosesCommand(app);
+#if SGCAL_HAVE_RENDER
+  AddDatasetCommand(app);
+#endif
   AddTypeChecks(app);
 
   // The first word that is not a top-level flag must be a sub-command: say which it is not.

@@ -2,6 +2,7 @@ add_library(sgcal_render
   contrast_check.cc
   dataset.cc
   distortion.cc
+  frame_output.cc
   gl_api.cc
   gl_context.cc
   ground_truth.cc

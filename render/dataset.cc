@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "render/distortion.h"
+#include "render/frame_output.h"
 #include "render/ground_truth.h"
 #include "io/dataset_file.h"
 #include "io/image_io.h"
@@ -26,25 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr std::uint64_t kEncoderStream = 0x454e434f44455200ULL;  // "ENCODER"
-
-nlohmann::json SensorToJson(const SensorOptions& s) {
-  return {{"enabled", s.enabled},
-          {"exposure_photons", s.exposure_photons},
-          {"quantum_efficiency", s.quantum_efficiency},
-          {"full_well_e", s.full_well_e},
-          {"dark_noise_e", s.dark_noise_e},
-          {"dsnu_e", s.dsnu_e},
-          {"prnu", s.prnu},
-          {"gain_dn_per_e", s.gain_dn_per_e},
-          {"black_level_dn", s.black_level_dn},
-          {"bits", s.bits},
-          {"gamma", s.gamma},
-          {"vignetting", s.vignetting},
-          {"defocus_sigma_px", s.defocus_sigma_px},
-          {"exposures_averaged", s.exposures_averaged},
-          {"noise", s.noise}};
-}
-
 
 }  // namespace
 
@@ -103,22 +84,8 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   int done = 0;
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
-    const bool distorted = cam.intrinsics.has_distortion();
-    const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
     for (size_t k = 0; k < poses.size(); ++k) {
-      RenderedImage image = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
-      if (distorted) {  // resample the wide undistorted render into the distorted image
-        image.value = Remap(remap, image.value, false);
-        if (!image.depth_m.empty()) image.depth_m = Remap(remap, image.depth_m, true);
-        if (!image.mask.empty()) {
-          const std::vector<float> m = Remap(remap, std::vector<float>(image.mask.begin(), image.mask.end()), true);
-          image.mask.assign(m.size(), 0);
-          for (size_t i = 0; i < m.size(); ++i) image.mask[i] = static_cast<std::uint8_t>(std::lround(m[i]));
-          image.material.clear();
-        }
-        image.width = cam.intrinsics.width;
-        image.height = cam.intrinsics.height;
-      }
+      RenderedImage image = RenderCameraImage(renderer, scene, cam, poses[k]);
       const LegState legs = InverseKinematics(scene.platform, poses[k]);
       for (int shot = 0; shot < options.shots; ++shot) {
         PerLeg<double> readings = legs.encoder_m;
@@ -141,16 +108,8 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
         entry.shot_index = shot;
         const int bits = flat || !sensor ? 16 : StoredBits(scene.sensor);
         nlohmann::json truth_json = TruthToJson(truth);
-        truth_json["image"] = {{"path", image_rel}, {"bits", bits}, {"shading", ToString(options.render.shading)},
-                               {"samples_per_pixel", options.render.samples_per_pixel},
-                               {"backend", ToString(options.render.backend)}};
+        truth_json["image"] = ImageTruthJson(image_rel, bits, options.render);
         truth_json["sensor"] = sensor ? SensorToJson(scene.sensor) : nlohmann::json(nullptr);
-        if (flat) {
-          nlohmann::json values = nlohmann::json::object();
-          for (int m = 0; m < kNumMaterialSlots; ++m) values[MaterialParts()[static_cast<size_t>(m)]] = kFlatValues[m];
-          truth_json["image"]["flat_values"] = values;
-          truth_json["image"]["value_scale"] = 65535;
-        }
         ImageMetadata meta;
         meta.K = cam.intrinsics.K();
         meta.T_camera_base = truth.T_camera_base.matrix();
@@ -168,19 +127,8 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
                                         static_cast<std::uint64_t>(shot);
         const fs::path root = root_dir;
         auto job = [=, &scene, &options, image = (shot + 1 == options.shots ? std::move(image) : image)]() {
-          std::vector<std::uint16_t> values;
-          int stored_bits = 16;
-          if (sensor) {
-            SensorImage s = ApplySensor(image.value, image.width, image.height, scene.sensor, scene.seed, frame_key,
-                                        1);
-            values = std::move(s.dn);
-            stored_bits = s.bits;
-          } else {
-            values.resize(image.value.size());
-            for (size_t i = 0; i < values.size(); ++i)
-              values[i] = static_cast<std::uint16_t>(std::lround(std::clamp(image.value[i], 0.0f, 1.0f) * 65535.0f));
-          }
-          WriteGrayImage((root / image_rel).string(), image.width, image.height, values, stored_bits, meta);
+          const StoredValues stored = ToStoredValues(image, scene, sensor, frame_key);
+          WriteGrayImage((root / image_rel).string(), image.width, image.height, stored.values, stored.bits, meta);
           WriteTextFileAtomic((root / truth_rel).string(), truth_json.dump(2) + "\n");
           if (shot == 0) {
             if (options.render.depth) WriteFloatExr((root / depth_rel).string(), image.width, image.height, image.depth_m, meta);

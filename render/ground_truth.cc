@@ -49,20 +49,37 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
     for (size_t i = 0; i < 2; ++i) {
       int visible = 0;
       const int n = o.samples_per_line;
+      const auto outline_point = [&](double fraction) {
+        return Vec3(leg.A_camera + (s0 + (s1 - s0) * fraction) * leg.u_camera - eps[i] * R * leg.image.h_camera[i]);
+      };
+      int run_start = -1;
+      const auto close_run = [&](int end) {  // samples [run_start, end) were visible
+        if (run_start < 0) return;
+        leg.visible_segments_px[i].push_back({k.Project(outline_point(static_cast<double>(run_start) / n)),
+                                              k.Project(outline_point(static_cast<double>(end) / n))});
+        run_start = -1;
+      };
       for (int s = 0; s < n; ++s) {
-        const double along = s0 + (s1 - s0) * (s + 0.5) / n;
-        const Vec3 P = leg.A_camera + along * leg.u_camera - eps[i] * R * leg.image.h_camera[i];
-        if (!(P.z() > 0.0)) { any_outside = true; continue; }
-        const Vec2 px = k.Project(P);
-        const double m = o.image_margin_px;
-        if (!(px.x() >= m - 0.5 && px.x() <= k.width - 0.5 - m && px.y() >= m - 0.5 && px.y() <= k.height - 0.5 - m)) {
+        const Vec3 P = outline_point((s + 0.5) / n);
+        bool seen = false;
+        if (!(P.z() > 0.0)) {
           any_outside = true;
-          continue;
+        } else {
+          const Vec2 px = k.Project(P);
+          const double m = o.image_margin_px;
+          if (!(px.x() >= m - 0.5 && px.x() <= k.width - 0.5 - m && px.y() >= m - 0.5 && px.y() <= k.height - 0.5 - m)) {
+            any_outside = true;
+          } else if (HiddenByOtherPart(solids, P, leg.index)) {
+            any_occluded = true;
+          } else {
+            seen = true;
+            ++visible;
+          }
         }
-        const bool hidden = HiddenByOtherPart(solids, P, leg.index);
-        if (hidden) any_occluded = true;
-        else ++visible;
+        if (seen && run_start < 0) run_start = s;
+        if (!seen) close_run(s);
       }
+      close_run(n);
       leg.visible_fraction[i] = static_cast<double>(visible) / n;
       leg.visible_length_px[i] = leg.visible_fraction[i] * (leg.image.segments_px[i][1] - leg.image.segments_px[i][0]).norm();
     }
@@ -99,6 +116,13 @@ nlohmann::json TruthToJson(const FrameTruth& t) {
       leg["segments_px"] = segments;
       leg["visible_fraction"] = {l.visible_fraction[0], l.visible_fraction[1]};
       leg["visible_length_px"] = {l.visible_length_px[0], l.visible_length_px[1]};
+      nlohmann::json parts = nlohmann::json::array();
+      for (size_t i = 0; i < 2; ++i) {
+        nlohmann::json runs = nlohmann::json::array();
+        for (const auto& r : l.visible_segments_px[i]) runs.push_back({{r[0].x(), r[0].y()}, {r[1].x(), r[1].y()}});
+        parts.push_back(runs);
+      }
+      leg["visible_segments_px"] = parts;
     } else {
       leg["lines_px"] = nullptr;
       leg["h_camera"] = nullptr;

@@ -38,6 +38,10 @@ struct LegTruth {
   LegImage image;             // valid when projected
   std::array<double, 2> visible_fraction{};  // per outline line
   std::array<double, 2> visible_length_px{};
+  // Per outline line, the visible parts of its segment, [[u0, v0], [u1, v1]]
+  // each: the runs of visible samples, from the start of the first sample's
+  // cell to the end of the last one's (1 / samples_per_line of the section).
+  std::array<std::vector<std::array<Vec2, 2>>, 2> visible_segments_px;
   bool in_view = false;
   std::string status;         // "ok", "out_of_view", "occluded", "behind_camera"
 };

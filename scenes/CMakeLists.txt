@@ -1,5 +1,6 @@
 add_library(sgcal_scenes
   camera.cc
+  dataset_spec.cc
   default_scene.cc
   errors.cc
   geometry.cc

@@ -22,14 +22,43 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "scenes/scene.h"
 
 namespace sgcal {
 
+// A closed range [min, max] of one drawn quantity (uniform unless said).
+struct DrawRange {
+  double min = 0.0, max = 0.0;
+};
+
+// Every range of the draw; the defaults are the ones above (and the
+// randomisation spec's of `sgcal dataset`, scenes/dataset_spec.h).
 struct RandomSceneOptions {
-  double min_size_m = 0.1;  // base joint circle diameter
+  double min_size_m = 0.1;  // base joint circle diameter D, log-uniform in [min, max]
   double max_size_m = 1.5;
+  DrawRange joint_half_gap_deg{6.0, 25.0};         // half the angle between the two joints of a pair
+  DrawRange effector_radius_fraction{0.45, 0.75};  // of r = D / 2
+  double non_planar_probability = 0.5;             // joints off their plate's plane
+  double non_planar_z_fraction = 0.08;             // up to this times r, per joint
+  DrawRange home_height_fraction{1.2, 1.8};        // of r
+  DrawRange leg_radius_fraction{0.035, 0.065};     // of r
+  int min_cameras = 3, max_cameras = 6;
+  DrawRange focal_length_mm{4.0, 16.0};
+  double pixel_pitch_um = 4.65;
+  int width = 1024, height = 768;
+  double distortion_probability = 0.5;
+  DrawRange k1{-0.12, 0.04}, k2{-0.02, 0.03};
+  double tangential_max = 5e-4;                    // |p1|, |p2|
+  DrawRange camera_height_fraction{0.3, 0.9};      // of the home height
+  DrawRange light_intensity_scale{0.5, 2.0};
+  double light_position_jitter_fraction = 1.0;     // of r, per axis (half in z)
+  DrawRange leg_grey{0.3, 0.9}, leg_metallic{0.0, 1.0}, leg_roughness{0.2, 0.8};
+  DrawRange floor_grey{0.1, 0.7}, background_grey{0.02, 0.3};
+  std::vector<std::string> leg_textures{"none", "brushed", "noise"};    // drawn uniformly
+  std::vector<std::string> floor_textures{"none", "checker", "noise"};
   std::string Validate() const;
 };
 

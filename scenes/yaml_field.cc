@@ -165,6 +165,10 @@ Eigen::Matrix4d YamlField::Matrix4() const {
 }
 
 void YamlField::RequireMap(std::initializer_list<const char*> allowed) const {
+  RequireMap(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void YamlField::RequireMap(const std::vector<std::string>& allowed) const {
   if (!node_.IsDefined() || !node_.IsMap()) Fail("a map");
   std::set<std::string> seen;
   for (const auto& kv : node_) {
@@ -181,10 +185,10 @@ void YamlField::RequireMap(std::initializer_list<const char*> allowed) const {
                                    path_.empty() ? key : path_ + "." + key, m.line + 1, key));
     }
     bool known = false;
-    for (const char* a : allowed) known = known || key == a;
+    for (const std::string& a : allowed) known = known || key == a;
     if (!known) {
       std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
       (*this)[key].Fail("one of the keys " + list, "an unknown key '" + key + "'");
     }
   }

@@ -51,6 +51,7 @@ class YamlField {
 
   // Requires a map whose keys are all among `allowed` (catches typos).
   void RequireMap(std::initializer_list<const char*> allowed) const;
+  void RequireMap(const std::vector<std::string>& allowed) const;
 
   [[noreturn]] void Fail(const std::string& expected) const;  // "got" describes the node
   [[noreturn]] void Fail(const std::string& expected, const std::string& got) const;
