@@ -314,6 +314,7 @@ void WriteIndex(const fs::path& dir, const RunIdentity& id, const DatasetSpec& s
                         {"lines_px", leg["lines_px"]},
                         {"segments_px", leg["segments_px"]},
                         {"visible_segments_px", leg.contains("visible_segments_px") ? leg["visible_segments_px"] : json(nullptr)},
+                        {"visible_runs", leg.contains("visible_runs") ? leg["visible_runs"] : json(nullptr)},
                         {"plucker_camera", leg["plucker_camera"]}}}};
       annotations << (first_annotation ? "\n  " : ",\n  ") << a.dump();
       first_annotation = false;

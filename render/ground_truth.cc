@@ -57,6 +57,7 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
         if (run_start < 0) return;
         leg.visible_segments_px[i].push_back({k.Project(outline_point(static_cast<double>(run_start) / n)),
                                               k.Project(outline_point(static_cast<double>(end) / n))});
+        leg.visible_runs[i].push_back({static_cast<double>(run_start) / n, static_cast<double>(end) / n});
         run_start = -1;
       };
       for (int s = 0; s < n; ++s) {
@@ -123,6 +124,7 @@ nlohmann::json TruthToJson(const FrameTruth& t) {
         parts.push_back(runs);
       }
       leg["visible_segments_px"] = parts;
+      leg["visible_runs"] = {l.visible_runs[0], l.visible_runs[1]};
     } else {
       leg["lines_px"] = nullptr;
       leg["h_camera"] = nullptr;

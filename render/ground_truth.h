@@ -42,6 +42,10 @@ struct LegTruth {
   // each: the runs of visible samples, from the start of the first sample's
   // cell to the end of the last one's (1 / samples_per_line of the section).
   std::array<std::vector<std::array<Vec2, 2>>, 2> visible_segments_px;
+  // The same runs as fractions [t0, t1] of the observed section (0 at
+  // section_start, 1 at section_end): the outline point at t is
+  // A + (s0 + t (s1 - s0)) u - eps_i R h_i, eps = (+1, -1).
+  std::array<std::vector<std::array<double, 2>>, 2> visible_runs;
   bool in_view = false;
   std::string status;         // "ok", "out_of_view", "occluded", "behind_camera"
 };

@@ -16,7 +16,7 @@ endfunction()
 sgcal_part_tests(scenes LIBS sgcal_scenes SOURCES
   scenes/camera_test.cc scenes/geometry_test.cc scenes/identification_test.cc scenes/kinematics_test.cc
   scenes/leg_projection_test.cc scenes/outline_visibility_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/pose_plan_test.cc
-  scenes/random_test.cc scenes/scene_yaml_test.cc)
+  scenes/random_test.cc scenes/scene_yaml_test.cc scenes/dataset_spec_test.cc)
 sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_test.cc io/observations_test.cc io/output_dir_test.cc)
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES
   vision/cylinder_axis_test.cc vision/line_fit_test.cc vision/subpixel_edges_test.cc)
@@ -157,3 +157,10 @@ endif()
 # The check itself fails on a tree that breaks the rule (vision/ including render/).
 add_test(NAME layers.includes_catches_a_violation COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.sh ${CMAKE_CURRENT_SOURCE_DIR}/data/layers_bad)
 set_tests_properties(layers.includes_catches_a_violation PROPERTIES WILL_FAIL TRUE)
+
+# `sgcal dataset`: workers, shards and merge give one run's bytes, kill -9 then resume, verify, bad input
+# (about 1 min; not under the sanitizers).
+if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
+  add_test(NAME cli.dataset_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_roundtrip.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/dataset_roundtrip 5)
+endif()
