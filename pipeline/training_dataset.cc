@@ -142,14 +142,27 @@ void OpenObject(std::string& dumped) {
 
 json Vec3Json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-// A joint centre as a COCO keypoint: 2 visible, 1 in the image but hidden by
-// another part, 0 behind the camera or outside the image.
-json Keypoint(const PinholeIntrinsics& k, const std::vector<CameraSolid>& solids, const Vec3& P, int leg) {
+// A joint centre as a COCO keypoint: 2 visible, 1 in the image but hidden, 0
+// behind the camera or outside the image. The centre lies inside its joint
+// ball: it is visible when the ray to it meets nothing before it enters the
+// ball(s) holding it (solids holding the centre do not count as hiding it).
+json Keypoint(const PinholeIntrinsics& k, const std::vector<CameraSolid>& solids, const Vec3& P) {
   if (!(P.z() > 0.0)) return {0.0, 0.0, 0};
   const Vec2 px = k.Project(P);
   if (!(px.x() >= -0.5 && px.x() <= k.width - 0.5 && px.y() >= -0.5 && px.y() <= k.height - 0.5))
     return {px.x(), px.y(), 0};
-  return {px.x(), px.y(), HiddenByOtherPart(solids, P, leg) ? 1 : 2};
+  const double t_point = P.norm();
+  const Vec3 d = P / t_point;
+  auto holds = [&](const CameraSolid& s) {
+    return s.kind == Solid::Kind::kSphere && (P - s.p).norm() <= s.radius_m * (1.0 + 1e-9);
+  };
+  double entry = t_point;
+  for (const CameraSolid& s : solids)
+    if (holds(s)) entry = std::min(entry, RayDistance(s, d));
+  bool hidden = false;
+  for (const CameraSolid& s : solids)
+    if (!holds(s) && RayDistance(s, d) < entry * (1.0 - 1e-9)) hidden = true;
+  return {px.x(), px.y(), hidden ? 1 : 2};
 }
 
 json PlatformJson(const Platform& p) {
@@ -210,12 +223,12 @@ double WriteFrame(Renderer& renderer, const FrameContext& c, std::int64_t index)
   t["dataset"] = {{"index", index}, {"split", f.split}, {"frame_seed", f.scene.seed}};
   t["platform"] = PlatformJson(f.scene.platform);
   const std::vector<CameraSolid> solids =
-      SolidsInCamera(f.scene.platform, f.T_base_effector, truth.T_camera_base);
+      SolidsInCamera(f.scene.platform, f.T_base_effector, truth.T_camera_base, f.scene.distractors);
   for (size_t j = 0; j < 6; ++j) {
     const LegTruth& l = truth.legs[j];
     json& leg = t["legs"][j];
-    leg["A_px"] = Keypoint(cam.intrinsics, solids, l.A_camera, l.index);
-    leg["B_px"] = Keypoint(cam.intrinsics, solids, l.B_camera, l.index);
+    leg["A_px"] = Keypoint(cam.intrinsics, solids, l.A_camera);
+    leg["B_px"] = Keypoint(cam.intrinsics, solids, l.B_camera);
     leg["plucker_camera"] = {{"u", Vec3Json(l.u_camera)}, {"m", Vec3Json(l.A_camera.cross(l.u_camera))}};
     const MaskRle rle = EncodeMaskRle(image.mask, image.width, image.height, static_cast<std::uint8_t>(l.index));
     leg["mask_area_px"] = rle.area;
@@ -325,7 +338,8 @@ void WriteIndex(const fs::path& dir, const RunIdentity& id, const DatasetSpec& s
   coco << "\n ],\n \"annotations\": [";
   {
     std::ifstream in(annotations_tmp, std::ios::binary);
-    coco << in.rdbuf();
+    // (operator<< of an empty buffer sets failbit: a run with no leg in sight has no annotation)
+    if (in.peek() != std::ifstream::traits_type::eof()) coco << in.rdbuf();
   }
   coco << "\n ]\n}\n";
   manifest.close();

@@ -27,7 +27,7 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
   truth.encoder_readings_m = encoder_readings_m;
   const LegState legs = InverseKinematics(p, T_base_effector);
   truth.leg_lengths_m = legs.length_m;
-  const std::vector<CameraSolid> solids = SolidsInCamera(p, T_base_effector, truth.T_camera_base);
+  const std::vector<CameraSolid> solids = SolidsInCamera(p, T_base_effector, truth.T_camera_base, scene.distractors);
   const PinholeIntrinsics& k = truth.camera.intrinsics;
   const double R = p.leg().radius_m, s0 = p.leg().section_start_m, s1 = p.leg().section_end_m;
   for (int j = 0; j < 6; ++j) {
@@ -87,7 +87,10 @@ FrameTruth ComputeFrameTruth(const Scene& scene, int camera_placement, int pose_
     leg.in_view = true;
     for (size_t i = 0; i < 2; ++i)
       leg.in_view = leg.in_view && leg.visible_length_px[i] >= o.min_visible_px && leg.visible_fraction[i] >= o.min_visible_fraction;
-    leg.status = leg.in_view ? "ok" : (any_occluded && !any_outside ? "occluded" : any_outside ? "out_of_view" : "occluded");
+    leg.status = leg.in_view                         ? "ok"
+                 : any_occluded && !any_outside      ? "occluded"
+                 : any_outside                       ? "out_of_view"
+                                                     : "too_short";  // all visible, but shorter than min_visible_px
   }
   return truth;
 }

@@ -47,7 +47,7 @@ struct LegTruth {
   // A + (s0 + t (s1 - s0)) u - eps_i R h_i, eps = (+1, -1).
   std::array<std::vector<std::array<double, 2>>, 2> visible_runs;
   bool in_view = false;
-  std::string status;         // "ok", "out_of_view", "occluded", "behind_camera"
+  std::string status;         // "ok", "out_of_view", "occluded", "too_short", "behind_camera"
 };
 
 struct FrameTruth {

@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -12,7 +14,7 @@
 namespace sgcal {
 namespace {
 
-constexpr double kNear = 0.02, kFar = 20.0;
+constexpr double kNear = 0.02, kFar = 20.0;  // the shadow maps'; a frame's far plane reaches its whole scene
 constexpr int kMaxLights = 4;
 
 double RadicalInverse2(std::uint32_t i) {
@@ -25,14 +27,15 @@ double RadicalInverse2(std::uint32_t i) {
 }
 
 // Clip-space projection of camera-frame points for a W x H viewport (see renderer.h).
-Eigen::Matrix4f ProjectionFromK(double fx, double fy, double cx, double cy, int W, int H) {
+Eigen::Matrix4f ProjectionFromK(double fx, double fy, double cx, double cy, int W, int H, double near_m = kNear,
+                                double far_m = kFar) {
   Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
   P(0, 0) = 2.0 * fx / W;
   P(0, 2) = 2.0 * (cx + 0.5) / W - 1.0;
   P(1, 1) = -2.0 * fy / H;
   P(1, 2) = 1.0 - 2.0 * (cy + 0.5) / H;
-  P(2, 2) = (kFar + kNear) / (kFar - kNear);
-  P(2, 3) = -2.0 * kFar * kNear / (kFar - kNear);
+  P(2, 2) = (far_m + near_m) / (far_m - near_m);
+  P(2, 3) = -2.0 * far_m * near_m / (far_m - near_m);
   P(3, 2) = 1.0;
   return P.cast<float>();
 }
@@ -208,6 +211,7 @@ struct Renderer::Frame {
   int W = 0, H = 0;
   Iso3 T_camera_base;
   PlatformMesh mesh;
+  double far_m = kFar;  // beyond the farthest part of the scene (the floor's corners, the platform, distractors)
   Material materials[kNumMaterialSlots];
   Vec3 env = Vec3::Zero();
   float background = 0.0f;
@@ -229,7 +233,9 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
   f.W = k.width;
   f.H = k.height;
   f.T_camera_base = camera.T_camera_base();
-  f.mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, options_.mesh);
+  f.mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, options_.mesh, scene.distractors);
+  for (const MeshVertex& v : f.mesh.vertices)  // 1.25 x the farthest vertex (impostor boxes included)
+    f.far_m = std::max(f.far_m, 1.25 * static_cast<double>(v.p_camera[2]));
   Gl& g = *gl_;
   gl.BindVertexArray(g.vao);
   gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
@@ -310,7 +316,8 @@ void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
   MeshOptions coarse = options_.mesh;
   coarse.analytic_legs = false;
   coarse.body_segments = coarse.rod_segments = 48;
-  const PlatformMesh shadow_mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, coarse);
+  const PlatformMesh shadow_mesh =
+      BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, coarse, scene.distractors);
   gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_mesh.vertices.size() * sizeof(MeshVertex)),
                 shadow_mesh.vertices.data(), GL_STREAM_DRAW);
@@ -396,7 +403,7 @@ void Renderer::SetSharedUniforms(const Frame& f) {
 void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
-  const Eigen::Matrix4f P = ProjectionFromK(f.k.fx, f.k.fy, cx, cy, f.W, f.H);
+  const Eigen::Matrix4f P = ProjectionFromK(f.k.fx, f.k.fy, cx, cy, f.W, f.H, kNear, f.far_m);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
   gl.Disable(GL_BLEND);

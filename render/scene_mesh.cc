@@ -115,13 +115,17 @@ double FloorHeight(const Platform& platform) {
 }
 
 PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T, const Iso3& T_camera_base,
-                               const MeshOptions& o) {
+                               const MeshOptions& o, const std::vector<Solid>& extra) {
   PlatformMesh result;
   std::vector<MeshVertex>& mesh = result.vertices;
   mesh.reserve(static_cast<size_t>(6 * (o.sphere_segments * o.sphere_segments * 6) + 4 * o.plate_segments * 12 + 36 * 18 + 12 +
                                    (o.analytic_legs ? 0 : 6 * (o.body_segments + 2 * o.rod_segments) * 12)));
   MeshBuilder b(T_camera_base, &mesh);
-  const std::vector<Solid> solids = PlatformSolids(platform, T);
+  std::vector<Solid> solids = PlatformSolids(platform, T);
+  for (Solid s : extra) {
+    s.leg = 0;  // never a leg: meshed, and 0 in the masks
+    solids.push_back(s);
+  }
   for (const Solid& solid : solids) {
     if (solid.kind == Solid::Kind::kSphere) {
       b.Sphere(solid.from_base, solid.radius_m, o.sphere_segments, solid.material, solid.leg);

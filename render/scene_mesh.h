@@ -71,8 +71,10 @@ struct MeshOptions {
 };
 
 // The platform at T_base_effector seen from T_camera_base.
+// `extra` solids (base frame, leg 0: a scene's distractors) are meshed like the plates.
 PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T_base_effector,
-                                          const Iso3& T_camera_base, const MeshOptions& options = {});
+                                          const Iso3& T_camera_base, const MeshOptions& options = {},
+                                          const std::vector<Solid>& extra = {});
 
 // Base-frame z of the floor (below the base plate).
 double FloorHeight(const Platform& platform);

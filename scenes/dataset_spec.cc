@@ -1,5 +1,6 @@
 #include "scenes/dataset_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,20 @@ std::vector<Key> Keys(DatasetSpec& s) {
       {"background", "grey", "backdrop base colour (grey)", 0, 1, {}, &o.background_grey},
       {"background", "textures", "backdrop textures, one drawn uniformly (plain: none)", 0, 0, kTextures,
        &s.background_textures},
+      {"distractors", "count", "objects that are not legs around the platform (cylinders, cables, spheres)", 0, 50,
+       {}, IntMinMax{&s.min_distractors, &s.max_distractors}},
+      {"distractors", "radius_fraction", "a distractor cylinder's or sphere's radius, of r", 0.001, 1.0, {},
+       &s.distractor_radius_fraction},
+      {"distractors", "length_fraction", "a distractor cylinder's length, of r", 0.01, 10.0, {},
+       &s.distractor_length_fraction},
+      {"distractors", "cable_probability", "a cylinder is a cable: its radius times 0.15", 0, 1, {},
+       &s.cable_probability},
+      {"distractors", "sphere_probability", "a distractor is a sphere", 0, 1, {}, &s.sphere_probability},
+      {"distractors", "materials", "distractor materials, one drawn uniformly (the platform's parts)", 0, 0,
+       {"leg_body", "leg_rod", "joints", "base_plate", "effector_plate"}, &s.distractor_materials},
+      {"distractors", "occluder_probability",
+       "probability of one more cylinder between the camera and the platform (partial occlusion)", 0, 1, {},
+       &s.occluder_probability},
       {"sensor", "probability", "probability of the sensor model (else the noiseless radiance, 16 bits)", 0, 1, {},
        &s.sensor_probability},
       {"sensor", "exposure_photons", "photons per pixel per unit luminance", 1.0, 1e7, {}, &s.exposure_photons},
@@ -233,6 +248,14 @@ std::string SpecYaml(DatasetSpec& spec, bool with_comments) {
   return out;
 }
 
+// Distance from p to the solid's surface (negative inside).
+double DistanceToSolid(const Vec3& p, const Solid& s) {
+  if (s.kind == Solid::Kind::kSphere) return (p - s.from_base).norm() - s.radius_m;
+  const Vec3 d = s.to_base - s.from_base;
+  const double t = std::clamp((p - s.from_base).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (p - (s.from_base + t * d)).norm() - s.radius_m;
+}
+
 double BaseRadius(const Platform& platform) {
   double r = 0.0;
   for (int j = 0; j < 6; ++j) r += platform.A_in_base(j).head<2>().norm() / 6.0;
@@ -312,11 +335,11 @@ std::string DatasetSplit(const DatasetSpec& spec, std::uint64_t seed, std::int64
 }
 
 DatasetFrame DrawDatasetFrame(const DatasetSpec& spec, const Scene& base, std::uint64_t seed, std::int64_t index) {
-  const std::uint64_t s = CounterHash(seed, kDatasetStream, static_cast<std::uint64_t>(index));
-  Rng rng(s, kDatasetStream);
-  DatasetFrame f{.scene = spec.platform_source == "random" ? RandomScene(s, spec.scene) : base,
+  const std::uint64_t frame_seed = CounterHash(seed, kDatasetStream, static_cast<std::uint64_t>(index));
+  Rng rng(frame_seed, kDatasetStream);
+  DatasetFrame f{.scene = spec.platform_source == "random" ? RandomScene(frame_seed, spec.scene) : base,
                  .camera_placement = 0, .T_base_effector = Iso3::Identity(), .split = ""};
-  f.scene.seed = s;
+  f.scene.seed = frame_seed;
   const double r = BaseRadius(f.scene.platform);
   if (spec.parameter_perturbation_fraction > 0.0) {
     PerturbationOptions p;
@@ -324,7 +347,7 @@ DatasetFrame DrawDatasetFrame(const DatasetSpec& spec, const Scene& base, std::u
     bool ok = false;
     for (std::uint64_t attempt = 0; attempt < 20 && !ok; ++attempt) {
       try {
-        f.scene.platform = PerturbPlatform(f.scene.platform, Mix64(s ^ (attempt + 1)), p);
+        f.scene.platform = PerturbPlatform(f.scene.platform, Mix64(frame_seed ^ (attempt + 1)), p);
         ok = true;
       } catch (const InputError&) {
       }
@@ -343,7 +366,7 @@ DatasetFrame DrawDatasetFrame(const DatasetSpec& spec, const Scene& base, std::u
       spec.stroke_margin_fraction * (f.scene.platform.q_max_m() - f.scene.platform.q_min_m());
   std::optional<Iso3> pose;
   for (int attempt = 0; attempt < kPoseAttempts && !pose; ++attempt)
-    pose = SampleWorkspacePose(f.scene.platform, plan, s, static_cast<std::uint64_t>(attempt));
+    pose = SampleWorkspacePose(f.scene.platform, plan, frame_seed, static_cast<std::uint64_t>(attempt));
   if (!pose)
     throw RunError(fmt::format("dataset frame {}: no pose inside the workspace in {} draws (shrink "
                                "poses.translation_half_range_fraction or poses.rotation_half_range_rad)",
@@ -370,6 +393,64 @@ DatasetFrame DrawDatasetFrame(const DatasetSpec& spec, const Scene& base, std::u
   f.scene.lights = lights;
   if (auto bg = f.scene.materials.find("background"); bg != f.scene.materials.end())
     bg->second.texture = spec.background_textures[rng.UniformInt(spec.background_textures.size())];
+
+  // Distractors: centres 1.2-2.5 r from the base axis, 0-1.5 home heights up, random directions.
+  const double h = f.scene.platform.T_base_effector_home().translation().z();
+  auto material = [&] {
+    const std::string& m = spec.distractor_materials[rng.UniformInt(spec.distractor_materials.size())];
+    for (size_t p = 0; p < MaterialParts().size(); ++p)
+      if (MaterialParts()[p] == m) return static_cast<std::int32_t>(p);
+    return static_cast<std::int32_t>(kPartLegBody);
+  };
+  auto direction = [&] {
+    const double z = rng.Uniform(-1.0, 1.0), phi = rng.Uniform(0.0, 2.0 * M_PI), rho = std::sqrt(1.0 - z * z);
+    return Vec3(rho * std::cos(phi), rho * std::sin(phi), z);
+  };
+  const int distractors =
+      spec.min_distractors +
+      static_cast<int>(rng.UniformInt(static_cast<std::uint64_t>(spec.max_distractors - spec.min_distractors + 1)));
+  const Vec3 eye = f.scene.cameras[static_cast<size_t>(f.camera_placement)].T_base_camera.translation();
+  // Kept clear of the camera: nothing nearer than the renderer's near plane (0.02 m) shows in its view.
+  const double clearance = std::max(0.05, 0.1 * r);
+  for (int d = 0, tries = 0; d < distractors && tries < 20 * distractors; ++tries) {
+    const double az = rng.Uniform(0.0, 2.0 * M_PI), rho = r * rng.Uniform(1.2, 2.5);
+    const Vec3 centre(rho * std::cos(az), rho * std::sin(az), h * rng.Uniform(0.0, 1.5));
+    Solid s;
+    s.material = material();
+    s.radius_m = r * rng.Uniform(spec.distractor_radius_fraction.min, spec.distractor_radius_fraction.max);
+    s.from_base = centre;
+    if (rng.Uniform01() < spec.sphere_probability) {
+      s.kind = Solid::Kind::kSphere;
+    } else {
+      if (rng.Uniform01() < spec.cable_probability) s.radius_m *= 0.15;
+      const Vec3 axis = direction();
+      const double length = r * rng.Uniform(spec.distractor_length_fraction.min, spec.distractor_length_fraction.max);
+      s.from_base = centre - 0.5 * length * axis;
+      s.to_base = centre + 0.5 * length * axis;
+      s.caps = true;
+    }
+    if (DistanceToSolid(eye, s) < clearance) continue;  // redrawn
+    f.scene.distractors.push_back(s);
+    ++d;
+  }
+  if (rng.Uniform01() < spec.occluder_probability) {
+    // Across the line of sight from the camera to the platform's middle, 30-70 % of the way.
+    const Vec3 target(0.0, 0.0, 0.5 * h);
+    const Vec3 sight = (target - eye).normalized();
+    const Vec3 centre = eye + rng.Uniform(0.3, 0.7) * (target - eye);
+    Vec3 across = direction().cross(sight);
+    if (across.norm() < 1e-6) across = sight.unitOrthogonal();
+    across.normalize();
+    const double length = r * rng.Uniform(spec.distractor_length_fraction.min, spec.distractor_length_fraction.max);
+    Solid s;
+    s.material = material();
+    s.radius_m = std::min(r * rng.Uniform(spec.distractor_radius_fraction.min, spec.distractor_radius_fraction.max),
+                          0.25 * (centre - eye).norm());
+    s.from_base = centre - 0.5 * length * across;
+    s.to_base = centre + 0.5 * length * across;
+    s.caps = true;
+    if (DistanceToSolid(eye, s) >= clearance) f.scene.distractors.push_back(s);
+  }
 
   SensorOptions& sensor = f.scene.sensor;
   sensor.enabled = rng.Uniform01() < spec.sensor_probability;

@@ -10,7 +10,9 @@
 //   camera: one of the scene's cameras, uniformly; pose: uniform in the box
 //     around home (translation a fraction of the base radius, roll-pitch-yaw)
 //     and inside the workspace; lights dropped or tinted, the background
-//     textured, and a sensor drawn from the spec's ranges;
+//     textured, distractors placed (cylinders, cables and spheres around the
+//     platform, and an occluder between the camera and the platform), and a
+//     sensor drawn from the spec's ranges;
 //   split: train / val / test from CounterHash(seed, "SPLIT", i) alone, so a
 //     frame keeps its split whatever the spec or the count.
 // Every key has a default (DefaultDatasetSpecYaml() documents them all) and
@@ -42,6 +44,14 @@ struct DatasetSpec {
   double light_colour_jitter = 0.0;     // RGB of each light times U[1 - c, 1] per channel
   // background
   std::vector<std::string> background_textures{"none"};  // drawn uniformly
+  // distractors: cylinders (rods, cables) and spheres that are not legs, around the platform
+  int min_distractors = 0, max_distractors = 2;
+  DrawRange distractor_radius_fraction{0.02, 0.08};  // of r
+  DrawRange distractor_length_fraction{0.3, 1.5};    // of r
+  double cable_probability = 0.3;                    // a thin cylinder: radius x 0.15
+  double sphere_probability = 0.2;
+  std::vector<std::string> distractor_materials{"leg_body", "leg_rod", "joints", "base_plate"};
+  double occluder_probability = 0.2;  // one more cylinder between the camera and the platform
   // sensor (scenes/sensor.h): drawn per frame
   double sensor_probability = 1.0;  // the sensor model on; off: the noiseless 16-bit radiance
   DrawRange exposure_photons{8000.0, 16000.0};

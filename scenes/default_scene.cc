@@ -113,7 +113,7 @@ Scene DefaultScene() {
   plan.workspace.min_rcond = 1e-3;
 
   return Scene{.name = kDefaultSceneName, .seed = 1, .platform = platform, .cameras = cameras,
-               .lights = lights, .materials = materials, .pose_plan = plan, .sensor = SensorOptions{}};
+               .lights = lights, .materials = materials, .pose_plan = plan, .sensor = SensorOptions{}, .distractors = {}};
 }
 
 }  // namespace sgcal

@@ -44,9 +44,12 @@ double RaySphere(const Vec3& d, const Vec3& c, double R) {
 
 }  // namespace
 
-std::vector<CameraSolid> SolidsInCamera(const Platform& platform, const Iso3& T, const Iso3& T_camera_base) {
+std::vector<CameraSolid> SolidsInCamera(const Platform& platform, const Iso3& T, const Iso3& T_camera_base,
+                                        const std::vector<Solid>& extra) {
   std::vector<CameraSolid> out;
-  for (const Solid& s : PlatformSolids(platform, T)) {
+  std::vector<Solid> solids = PlatformSolids(platform, T);
+  solids.insert(solids.end(), extra.begin(), extra.end());
+  for (const Solid& s : solids) {
     const Vec3 a = T_camera_base * s.from_base;
     if (s.kind == Solid::Kind::kSphere) {
       out.push_back({s.kind, a, Vec3::Zero(), 0.0, s.radius_m, s.leg});

@@ -36,8 +36,9 @@ struct CameraSolid {
   std::int32_t leg = 0;   // owning leg (1..6) or 0
 };
 
+// The platform's solids at T_base_effector, then `extra` (base frame, e.g. a scene's distractors).
 std::vector<CameraSolid> SolidsInCamera(const Platform& platform, const Iso3& T_base_effector,
-                                        const Iso3& T_camera_base);
+                                        const Iso3& T_camera_base, const std::vector<Solid>& extra = {});
 
 // Smallest t > 0 where the ray t d (from the camera centre) meets the solid; infinity for none.
 double RayDistance(const CameraSolid& solid, const Vec3& d);

@@ -74,7 +74,7 @@ std::optional<Scene> DrawScene(std::uint64_t seed, int attempt, const RandomScen
   const double height = h * Draw(rng, o.camera_height_fraction), azimuth = Deg(rng.Uniform(0.0, 360.0));
   const int legs_per_camera = count >= 5 ? 3 : 4;
   Scene scene{.name = s.name, .seed = seed, .platform = platform, .cameras = {}, .lights = {}, .materials = {},
-              .pose_plan = PosePlan{}, .sensor = SensorOptions{}};
+              .pose_plan = PosePlan{}, .sensor = SensorOptions{}, .distractors = {}};
   const double light_gain = Draw(rng, o.light_intensity_scale);
   for (Light l : DefaultLights(LightScale(platform))) {
     l.intensity *= light_gain;

@@ -9,6 +9,7 @@
 
 #include "scenes/camera.h"
 #include "scenes/platform.h"
+#include "scenes/platform_solids.h"
 #include "scenes/pose_plan.h"
 #include "scenes/sensor.h"
 
@@ -46,6 +47,10 @@ struct Scene {
   std::map<std::string, Material> materials;  // keyed by MaterialParts()
   PosePlan pose_plan;
   SensorOptions sensor;  // one sensor model for every camera of the scene
+  // Objects that are not the platform, fixed in the base frame (leg 0; materials among the
+  // platform's parts): drawn, and hiding outlines in the truth, but unknown to the detector's
+  // model. Drawn by `sgcal dataset` (scenes/dataset_spec.h); scene files do not hold them.
+  std::vector<Solid> distractors;
 };
 
 // Checks what the pieces cannot check alone: at least one camera, legs named

@@ -356,7 +356,7 @@ Scene ParseCheckedSceneYaml(const std::string& text, const std::string& source_n
   PosePlan plan = ReadPosePlan(root["poses"]);
   const SensorOptions sensor = root.has("sensor") ? ReadSensor(root["sensor"]) : SensorOptions{};
   Scene scene{.name = name, .seed = seed, .platform = platform, .cameras = cameras, .lights = lights,
-              .materials = materials, .pose_plan = plan, .sensor = sensor};
+              .materials = materials, .pose_plan = plan, .sensor = sensor, .distractors = {}};
   if (const auto error = FirstSceneProblem(scene)) root.Find(error->field).Fail(error->expected, error->got);
   try {
     ResolvePosePlan(scene.platform, scene.pose_plan, scene.seed);

@@ -163,4 +163,16 @@ set_tests_properties(layers.includes_catches_a_violation PROPERTIES WILL_FAIL TR
 if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
   add_test(NAME cli.dataset_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_roundtrip.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/dataset_roundtrip 5)
+  # The annotations against the images, by an independent reader: RLE, outlines on mask boundaries, keypoints.
+  add_test(NAME cli.dataset_annotations COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_annotations_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/dataset_annotations)
+  # python/sgcal_data and its torch Dataset through a DataLoader with 2 workers, against the truth files.
+  add_test(NAME cli.dataset_python COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dataset_python_test.py
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/dataset_python)
+  # The SLURM path for real: munged, slurmctld and slurmd on this machine, an array job of 4 shards, the merge job;
+  # the merged bytes against one run. Exit 77 (skipped) only where the daemons cannot run, after the same
+  # scripts' commands were run directly and compared.
+  add_test(NAME cli.dataset_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dataset_slurm_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/dataset_slurm)
+  set_tests_properties(cli.dataset_slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 endif()

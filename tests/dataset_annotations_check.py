@@ -205,6 +205,7 @@ class Stats:
         self.disagree = 0
         self.band = {False: 0.0, True: 0.0}  # tightest band per distortion state
         self.tol_max = 0.0
+        self.band_ratio = 0.0  # largest |distance| / nearest-resampling bound of a disagreeing pixel (distorted)
         self.keypoints = 0
         self.keypoint_err = 0.0
         self.keypoint_vis = {0: 0, 1: 0, 2: 0}
@@ -214,6 +215,9 @@ class Stats:
         self.files = 0
         self.runs_fallback = 0
         self.occlusion_examples = []
+        self.occluders = {}
+        self.status_short = []  # legs fully visible but too short, with status "occluded"
+        self.occluded_end_px = 0.0  # farthest (along the outline) such a pixel is from its visible run's end
 
 
 def check_outline(frame_id, t, mask, depth_path, st, problems, verbose):
@@ -267,8 +271,10 @@ def check_outline(frame_id, t, mask, depth_path, st, problems, verbose):
                     if distorted:
                         J = distortion_jacobian_px(K, d, P[k])
                         nj = inward[k] @ J
-                        tol = max(TOL_PX, 0.5 * (abs(nj[0]) + abs(nj[1]))) + 1e-3
+                        bound = 0.5 * (abs(nj[0]) + abs(nj[1]))  # nearest-neighbour resampling's reach
+                        tol = max(TOL_PX, bound) + 1e-3
                     else:
+                        bound = 0.0
                         tol = TOL_PX
                     st.tol_max = max(st.tol_max, tol)
                     cx, cy = p[k]
@@ -286,10 +292,11 @@ def check_outline(frame_id, t, mask, depth_path, st, problems, verbose):
                         key = (int(y), int(x))
                         old = checked.get(key)
                         if old is None or a < old[0]:
-                            checked[key] = (a, float(s), tol, float(ts[k]), float(P[k][2]))
+                            checked[key] = (a, float(s), tol, float(ts[k]), float(P[k][2]), bound,
+                                            float(min(s_arc[k], L - s_arc[k])))
             leg_z_margin = 2.0 * leg["radius"]
             bad = []  # (|s|, description) of the disagreeing pixels of this line
-            for (y, x), (a, s, tol, tk, zk) in checked.items():
+            for (y, x), (a, s, tol, tk, zk, bound, end_px) in checked.items():
                 is_leg = int(mask[y, x]) == li
                 agree = is_leg if s > 0 else not is_leg
                 counted = abs(s) > tol
@@ -309,11 +316,18 @@ def check_outline(frame_id, t, mask, depth_path, st, problems, verbose):
                     if 0.0 < z < zk - leg_z_margin:
                         if counted:
                             st.occluded_inside += 1
+                            what = f"leg {int(mask[y, x])}" if mask[y, x] else "a non-leg part (joint, plate)"
+                            st.occluders[what] = st.occluders.get(what, 0) + 1
+                            st.occluded_end_px = max(st.occluded_end_px, end_px)
                             if len(st.occlusion_examples) < 8:
                                 st.occlusion_examples.append(f"{where}, depth {z:.4f} m < leg {zk:.4f} m")
                         continue
                     where += f", depth {z:.4f} m (leg surface ~{zk:.4f} m)"
+                    if z == 0.0:
+                        where += ": nothing rendered at this pixel"
                 st.band[distorted] = max(st.band[distorted], abs(s))
+                if bound > 0.0:
+                    st.band_ratio = max(st.band_ratio, abs(s) / bound)
                 if counted:
                     st.disagree += 1
                     bad.append((abs(s), where))
@@ -367,6 +381,9 @@ def check_frame(root, entry, coco_by_image, st, problems, verbose):
             bbox = None
         if leg["mask_bbox_px"] != bbox:
             problems.add(f"(a) {entry['truth']} legs[{li - 1}].mask_bbox_px {leg['mask_bbox_px']}, mask gives {bbox}")
+        vf = leg.get("visible_fraction")
+        if vf is not None and not leg["in_view"] and min(vf) == 1.0 and leg["status"] == "occluded":
+            st.status_short.append(f"{fid} leg {li} ({max(leg['visible_length_px']):.1f} px)")
         if leg["in_view"] and area == 0:
             problems.add(f"(a) {entry['truth']} legs[{li - 1}]: in_view (status {leg['status']!r}, A at z = "
                          f"{leg['A_camera'][2]:.2f} m) but its mask is empty (mask pixels of any leg: "
@@ -440,10 +457,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dataset")
     ap.add_argument("--max-frames", type=int, default=0, help="check only the first N frames (0: all)")
-    ap.add_argument("--verbose", action="store_true")
+    ap.add_argument("--verbose", action="store_true", help="list every problem (default: the first 40)")
     args = ap.parse_args()
     root = args.dataset
-    problems = Problems()
+    problems = Problems(limit=10 ** 9 if args.verbose else 40)
     st = Stats()
     mpath = os.path.join(root, "manifest.json")
     if not os.path.isfile(mpath):
@@ -493,7 +510,11 @@ def main():
             problems.add(f"(a) coco.json: image {e['index'] + 1} does not describe frame {e['id']}")
         if split_of.get(e["id"]) != e["split"]:
             problems.add(f"splits.json: frame {e['id']} in {split_of.get(e['id'])!r}, manifest {e['split']!r}")
-        t = check_frame(root, e, coco_by_image, st, problems, args.verbose)
+        try:
+            t = check_frame(root, e, coco_by_image, st, problems, args.verbose)
+        except (OSError, ValueError, KeyError, TypeError, IndexError) as ex:
+            problems.add(f"frame {e.get('id')}: cannot be checked: {type(ex).__name__}: {ex}")
+            continue
         if t is not None and im is not None and (im["width"], im["height"]) != (t["camera"]["width"], t["camera"]["height"]):
             problems.add(f"(a) coco.json: image {im['id']} size {im['width']}x{im['height']}")
 
@@ -506,10 +527,14 @@ def main():
     print(f"    agree: {st.agree}/{st.pixels} = {frac:.6f}; inside pixels covered by a nearer part (depth): "
           f"{st.occluded_inside}; disagreeing: {st.disagree}")
     print(f"    mask boundary offset from the analytic outline (largest |distance| of a disagreeing pixel centre, "
-          f"any distance): undistorted frames {st.band[False]:.4f} px, distorted frames {st.band[True]:.4f} px")
+          f"any distance): undistorted frames {st.band[False]:.4f} px, distorted frames {st.band[True]:.4f} px "
+          f"({st.band_ratio:.3f} of the nearest-neighbour resampling bound)")
     if st.runs_fallback:
         print(f"    note: {st.runs_fallback} outline lines had no visible_runs; the fractions were recovered from "
               f"visible_segments_px")
+    if st.occluders:
+        print("    nearer parts over the inside pixels: " + ", ".join(f"{k}: {v}" for k, v in sorted(st.occluders.items())) +
+              f"; all within {st.occluded_end_px:.2f} px (along the outline) of the end of their visible run")
     for ex in st.occlusion_examples[:4]:
         print(f"    occluded inside: {ex}")
     print(f"(c) keypoints: {st.keypoints} checked, max |projection - A_px/B_px| {st.keypoint_err:.3g} px; "
@@ -520,6 +545,9 @@ def main():
         print(f"    warning: none of the {n_in_image} keypoints in the image is marked visible (2): every joint centre "
               f"lies inside its own joint ball, which the visibility test counts as another part "
               f"(pipeline/training_dataset.cc Keypoint / HiddenByOtherPart)")
+    if st.status_short:
+        print(f"    warning: {len(st.status_short)} legs are not in_view only for being short (visible_fraction 1, 1) "
+              f"but have status 'occluded' (render/ground_truth.cc status): {', '.join(st.status_short[:5])}")
     print(f"(d) sha256: {st.files} files")
     if problems:
         print(f"FAIL: {problems.count} problems")
@@ -533,4 +561,8 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as ex:
+        print(f"FAIL: {type(ex).__name__}: {ex}")
+        sys.exit(1)

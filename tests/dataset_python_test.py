@@ -78,7 +78,11 @@ def main():
     with open(spec_path, "w") as f:
         f.write(SPEC)
     cmd = [binary, "-q", "dataset", "--count", str(COUNT), "--out", root, "--seed", str(SEED), "--randomize", spec_path]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        r = subprocess.run(cmd, capture_output=True, text=True)
+    except OSError as e:
+        print(f"FAIL: cannot run {binary}: {e}")
+        return 1
     if r.returncode != 0:
         print(f"FAIL: {' '.join(cmd)} exited {r.returncode}\n{r.stdout}{r.stderr}")
         return 1
@@ -114,6 +118,7 @@ def main():
     max_kp_proj = 0.0
     max_outline = 0.0
     rle_legs = 0
+    n_runs = 0
     n_depth = 0
     for n, (e, t) in enumerate(zip(entries, truths)):
         f = ds[n]
@@ -131,6 +136,7 @@ def main():
         check(f.depth is not None and f.depth.dtype == np.float32 and f.depth.shape == mask.shape, f"{e['id']}: depth")
         check(bool(np.all((f.depth > 0) | (f.depth == 0))) and bool(np.all(f.depth[mask > 0] > 0)),
               f"{e['id']}: depth > 0 wherever a leg is")
+        check(np.array_equal(f.depth, read_exr_here(os.path.join(root, e["depth"]))), f"{e['id']}: depth equals OpenImageIO's")
         n_depth += 1
         legs = t["legs"]
         check(np.array_equal(f.keypoints, np.array([[l["A_px"], l["B_px"]] for l in legs], dtype=np.float64)),
@@ -162,6 +168,7 @@ def main():
                     for run, seg in zip(l.get("visible_runs", [[], []])[line], l["visible_segments_px"][line]):
                         ends = project(cam["K"], cam["distortion"], outline_points(l, t["platform"], line, np.asarray(run)))
                         max_outline = max(max_outline, float(np.max(np.abs(ends - np.asarray(seg)))))
+                        n_runs += 1
     check(max_kp_proj <= 1e-6, f"project(A/B_camera) vs A_px/B_px: {max_kp_proj} px")
     check(max_outline <= 1e-6, f"outline_points vs lines_px / visible_segments_px: {max_outline} px")
     check(ds[-1]["id"] == entries[-1]["id"] and ds[entries[2]["id"]]["index"] == 2, "negative and id indexing")
@@ -189,7 +196,9 @@ def main():
     # --- clear errors ---
     expect_error(lambda: SgcalDataset(os.path.join(work, "no_such_folder")), ["no_such_folder"], "missing folder")
     empty = os.path.join(work, "not_a_dataset")
-    os.makedirs(empty, exist_ok=True)
+    if os.path.exists(empty):
+        shutil.rmtree(empty)
+    os.makedirs(empty)
     expect_error(lambda: SgcalDataset(empty), ["manifest.json", "not an sgcal dataset"], "folder without a manifest")
     with open(os.path.join(empty, "manifest.json"), "w") as f:
         json.dump({"format": "something-else", "version": 1}, f)
@@ -256,11 +265,19 @@ def main():
     print(f"numpy reader: images, masks and {n_depth} depth maps equal to Pillow / OpenImageIO reads; keypoints, lines, "
           f"segments, Pluecker axes, in_view, K, transforms equal to the truth JSON")
     print(f"helpers: {rle_legs} RLE masks decode to mask == leg; max |project(A/B) - A_px/B_px| {max_kp_proj:.3g} px; "
-          f"max outline error (lines_px, visible_segments_px) {max_outline:.3g} px; verify_checksums found the one damaged file")
+          f"max outline error (lines_px, {n_runs} visible runs vs visible_segments_px) {max_outline:.3g} px; verify_checksums found the one damaged file")
     print(f"DataLoader(batch_size=2, num_workers=2): {len(seen)} frames in {math.ceil(len(seen) / 2)} batches equal the "
           f"truth; max |image - pixels / (2^bits - 1)| {max_image_err:.3g}")
     print(f"PASS ({checks} checks)")
     return 0
+
+
+def read_exr_here(path):
+    import OpenImageIO as oiio
+    inp = oiio.ImageInput.open(path)
+    a = inp.read_image(oiio.FLOAT)
+    inp.close()
+    return np.asarray(a, dtype=np.float32)[:, :, 0]
 
 
 def compress_counts(counts):

@@ -132,8 +132,10 @@ user=$(id -un)
 m=$work/munge r=$work/run s=$work/slurm
 mkdir -p "$m" "$r" "$s/state" "$s/spool" "$s/log"
 chmod 0700 "$m"
-# munged insists on a socket folder that everyone can traverse, on every parent too.
-chmod 0755 "$r" "$work"
+# munged wants a socket folder that everyone can traverse, every parent too; WORKDIR
+# may lie in a private folder (/root/...): --force makes that a warning (all of
+# this cluster's clients run as this user).
+chmod 0755 "$r"
 
 # munged: a fresh key in WORKDIR (never /etc/munge), its socket in WORKDIR.
 if ! mungekey --create --keyfile="$m/munge.key" >/dev/null 2>&1; then
@@ -141,7 +143,7 @@ if ! mungekey --create --keyfile="$m/munge.key" >/dev/null 2>&1; then
 fi
 chmod 0600 "$m/munge.key"
 sock=$r/munge.sock
-munged -F --key-file="$m/munge.key" --socket="$sock" --pid-file="$r/munged.pid" \
+munged -F --force --key-file="$m/munge.key" --socket="$sock" --pid-file="$r/munged.pid" \
   --log-file="$m/munged.log" --seed-file="$m/munged.seed" >"$m/munged.stderr" 2>&1 &
 pids+=($!)
 for ((i = 0; ; ++i)); do
@@ -246,7 +248,7 @@ job_field() { scontrol -o show job "$1" 2>/dev/null | grep -o "$2=[^ ]*" | cut -
 wait_jobs 150 || fail "the array and merge jobs did not finish in 150 s"
 slurm_s=$(since "$t")
 
-states=$(job_field "$array_id" JobState | sort | uniq -c | tr -s ' ' | sed 's/^ //')
+states=$(job_field "$array_id" JobState | sort | uniq -c | sed 's/^ *//' | paste -sd, -)
 if [[ $states != "$shards COMPLETED" ]]; then
   # Our script ran and failed (its log has its first line), or SLURM could not even start it.
   if grep -qs "dataset.sbatch: shard" "$out"/logs/shard-*.out; then
@@ -270,10 +272,13 @@ echo "slurm: array job $array_id ($shards tasks) + merge job $merge_id (afterok)
 # A requeued array task reruns the same command (restart count 1), appending to its log.
 t=$(now)
 scontrol requeue "${array_id}_1" >"$work/requeue.log" 2>&1 || { cat "$work/requeue.log"; fail "scontrol requeue ${array_id}_1"; }
+# slurmctld holds a requeued job back (BeginTime, about 2 minutes); let it start now.
+scontrol update JobId="${array_id}_1" StartTime=now >>"$work/requeue.log" 2>&1 || { cat "$work/requeue.log"; fail "scontrol update StartTime=now"; }
 wait_jobs 150 || fail "the requeued task did not finish in 150 s"
 [[ $(job_field "${array_id}_1" JobState) == COMPLETED ]] || fail "the requeued task: $(job_field "${array_id}_1" JobState)"
-grep -q "(job ${array_id}_1, restart 1)" "$out/logs/shard-1.out" && grep -q "already complete" "$out/logs/shard-1.out" ||
-  { cat "$out/logs/shard-1.out"; fail "the requeued task did not rerun into 'already complete'"; }
+if ! grep -q "(job ${array_id}_1, restart 1)" "$out/logs/shard-1.out" || ! grep -q "already complete" "$out/logs/shard-1.out"; then
+  cat "$out/logs/shard-1.out"; fail "the requeued task did not rerun into 'already complete'"
+fi
 diff -r -q "$work/ref" "$out/dataset" >/dev/null || fail "the dataset changed after a requeue"
 echo "slurm: requeued task ${array_id}_1 reran into 'already complete': $(since "$t") s"
 echo "PASS: the SLURM path (real slurmctld + slurmd) and the scripts run directly; total $(since "$t_start") s"

@@ -158,7 +158,7 @@ def read_exr(path):
         import OpenImageIO as oiio
     except ImportError as e:
         raise ImportError(f"{path}: reading depth needs the OpenImageIO Python module "
-                          "(Debian: python3-openimageio) ({e})") from None
+                          f"(Debian: python3-openimageio) ({e})") from None
     if not os.path.exists(path):
         raise ValueError(f"{path}: depth is missing")
     inp = oiio.ImageInput.open(path)
