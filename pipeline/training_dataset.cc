@@ -1,5 +1,9 @@
 #include "pipeline/training_dataset.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -80,10 +84,33 @@ std::string IdentityDifference(const json& found, const json& wanted) {
 
 enum class FolderState { kFresh, kResume, kComplete };
 
+// An exclusive flock(2) on the run marker for as long as this process writes
+// the folder: a second sgcal on the same folder is refused instead of racing
+// (the kernel releases the lock when the process dies, kill -9 included).
+class FolderLock {
+ public:
+  FolderLock() = default;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  void Acquire(const fs::path& marker, const std::string& option, const fs::path& dir) {
+    fd_ = open(marker.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw RunError(fmt::format("{}: cannot open the run marker to lock it", marker.string()));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0)
+      throw InputError(fmt::format("{} {}: another sgcal is writing this folder now; wait for it or stop it", option,
+                                   dir.string()));
+  }
+
+ private:
+  int fd_ = -1;
+};
+
 // Claims `dir` for the run `id` (see the header): creates it, or resumes the
 // same run, or finds it complete; refuses anything else without touching it.
 FolderState OpenDatasetFolder(const fs::path& dir, const RunIdentity& id, const std::string& scene_yaml,
-                              const std::string& spec_yaml, const std::string& option) {
+                              const std::string& spec_yaml, const std::string& option, FolderLock& lock) {
   std::error_code ec;
   const json wanted = id.ToJson();
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
@@ -121,6 +148,7 @@ FolderState OpenDatasetFolder(const fs::path& dir, const RunIdentity& id, const 
   if (ec) throw InputError(fmt::format("{} {}: cannot create the folder ({})", option, dir.string(), ec.message()));
   // The marker first: from here on the folder is this run's, and an interruption can be resumed.
   if (state == FolderState::kFresh) WriteTextFileAtomic((dir / kRunMarker).string(), wanted.dump(2) + "\n");
+  lock.Acquire(dir / kRunMarker, option, dir);
   for (const char* sub : kFrameFolders) fs::create_directories(dir / sub);
   WriteTextFileAtomic((dir / "scene.yaml").string(), scene_yaml);
   WriteTextFileAtomic((dir / "spec.yaml").string(), spec_yaml);
@@ -199,7 +227,9 @@ double WriteFrame(Renderer& renderer, const FrameContext& c, std::int64_t index)
   const RenderedImage image = RenderCameraImage(renderer, f.scene, cam, f.T_base_effector);
   const double render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const LegState legs = InverseKinematics(f.scene.platform, f.T_base_effector);
-  FrameTruth truth = ComputeFrameTruth(f.scene, f.camera_placement, 0, 0, f.T_base_effector, legs.encoder_m);
+  // Every frame has its own pose: pose_index is the frame index.
+  FrameTruth truth = ComputeFrameTruth(f.scene, f.camera_placement, static_cast<int>(index), 0, f.T_base_effector,
+                                       legs.encoder_m);
   truth.id = paths.id;
   const bool sensor = renderer.options().shading == Shading::kPhotoreal && f.scene.sensor.enabled;
   const StoredValues stored = ToStoredValues(image, f.scene, sensor, static_cast<std::uint64_t>(index));
@@ -442,7 +472,8 @@ TrainingDatasetSummary GenerateTrainingDataset(const Scene& base, const DatasetS
   const fs::path dir(out_dir);
   TrainingDatasetSummary summary;
   summary.frames = last - first;
-  const FolderState state = OpenDatasetFolder(dir, id, scene_yaml, spec_yaml, "--out");
+  FolderLock folder_lock;
+  const FolderState state = OpenDatasetFolder(dir, id, scene_yaml, spec_yaml, "--out", folder_lock);
   if (state == FolderState::kComplete) return summary;
 
   std::vector<std::int64_t> pending;
@@ -566,7 +597,8 @@ TrainingDatasetSummary MergeTrainingDatasets(const std::vector<std::string>& sha
       throw InputError(fmt::format("--out {}: is one of the shards (expected a new folder)", out_dir));
   TrainingDatasetSummary summary;
   summary.frames = id.count;
-  if (OpenDatasetFolder(out, id, scene_yaml, spec_yaml, "--out") == FolderState::kComplete) return summary;
+  FolderLock folder_lock;
+  if (OpenDatasetFolder(out, id, scene_yaml, spec_yaml, "--out", folder_lock) == FolderState::kComplete) return summary;
   for (const Shard& s : shards) {
     const std::string mpath = (s.dir / "manifest.json").string();
     const json& frames = s.manifest["frames"];

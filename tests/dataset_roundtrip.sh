@@ -57,7 +57,8 @@ k=0
 for t in startup $targets; do
   k=$((k + 1))
   dir=$work/kill$k
-  run --workers 2 --out "$dir" >/dev/null 2>&1 &
+  # sgcal itself in the background (not the run function: kill -9 would hit a subshell and leave sgcal running).
+  "$sgcal" -q dataset --count "$N" --seed 7 --randomize "$spec" --workers 2 --out "$dir" >/dev/null 2>&1 &
   pid=$!
   if [ "$t" = startup ]; then
     sleep "$(awk -v s="$seed" 'BEGIN { srand(s + 99); printf "%.3f", 0.05 + 0.55 * rand() }')"
@@ -79,6 +80,20 @@ for t in startup $targets; do
   [ -z "$stray" ] || fail "killed ($t), resumed: stray files $stray"
   echo "kill -9 at $t ($done_before of $N frames done), resumed: identical to the uninterrupted run, nothing stray"
 done
+# Two writers on one folder: the second is refused while the first runs, and the first finishes intact.
+"$sgcal" -q dataset --count "$N" --seed 7 --randomize "$spec" --workers 1 --out "$work/busy" >/dev/null 2>&1 &
+pid=$!
+for ((w = 0; w < 600; ++w)); do [ -e "$work/busy/.sgcal-dataset-run.json" ] && break; sleep 0.02; done
+out=$(run --out "$work/busy" 2>&1); rc=$?
+wait "$pid" || fail "the first writer failed"
+if [ $rc = 2 ]; then
+  grep -q "another sgcal is writing this folder" <<<"$out" || fail "the second writer's message: $out"
+  echo "a second writer on a busy folder: refused (exit 2)"
+else  # the first writer may have finished before the second started: then the second found it complete
+  grep -q "already complete" <<<"$out" || fail "the second writer: exit $rc: $out"
+  echo "a second writer on a busy folder: the first had finished (already complete)"
+fi
+diff -r -q "$work/ref48" "$work/busy" || fail "the folder written while a second writer was refused differs"
 N=12
 
 # verify finds damage.
