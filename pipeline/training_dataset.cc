@@ -23,6 +23,7 @@
 #include "io/coco_rle.h"
 #include "io/image_io.h"
 #include "io/json_file.h"
+#include "pipeline/log.h"
 #include "render/frame_output.h"
 #include "render/ground_truth.h"
 #include "render/renderer.h"
@@ -216,6 +217,7 @@ struct FrameContext {
   std::uint64_t seed;
   std::int64_t count;
   fs::path dir;
+  int sensor_threads;  // 2 with one worker (both cores), else 1: the bytes do not depend on it
 };
 
 // Renders frame `index` and writes its files, the truth last. Returns the seconds inside the renderer.
@@ -226,13 +228,22 @@ double WriteFrame(Renderer& renderer, const FrameContext& c, std::int64_t index)
   const auto t0 = std::chrono::steady_clock::now();
   const RenderedImage image = RenderCameraImage(renderer, f.scene, cam, f.T_base_effector);
   const double render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto since = [](std::chrono::steady_clock::time_point t) {
+    return 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto t1 = std::chrono::steady_clock::now();
   const LegState legs = InverseKinematics(f.scene.platform, f.T_base_effector);
   // Every frame has its own pose: pose_index is the frame index.
   FrameTruth truth = ComputeFrameTruth(f.scene, f.camera_placement, static_cast<int>(index), 0, f.T_base_effector,
                                        legs.encoder_m);
   truth.id = paths.id;
   const bool sensor = renderer.options().shading == Shading::kPhotoreal && f.scene.sensor.enabled;
-  const StoredValues stored = ToStoredValues(image, f.scene, sensor, static_cast<std::uint64_t>(index));
+  const double truth_ms = since(t1);
+  t1 = std::chrono::steady_clock::now();
+  const StoredValues stored =
+      ToStoredValues(image, f.scene, sensor, static_cast<std::uint64_t>(index), c.sensor_threads);
+  const double sensor_ms = since(t1);
+  t1 = std::chrono::steady_clock::now();
 
   ImageMetadata meta;
   meta.K = cam.intrinsics.K();
@@ -244,6 +255,8 @@ double WriteFrame(Renderer& renderer, const FrameContext& c, std::int64_t index)
   WriteGrayImage(mask_path, image.width, image.height, std::vector<std::uint16_t>(image.mask.begin(), image.mask.end()),
                  8, meta);
   WriteFloatExr(depth_path, image.width, image.height, image.depth_m, meta);
+  const double write_ms = since(t1);
+  t1 = std::chrono::steady_clock::now();
 
   json t = TruthToJson(truth);
   t["image"] = ImageTruthJson(paths.image, stored.bits, renderer.options());
@@ -267,6 +280,9 @@ double WriteFrame(Renderer& renderer, const FrameContext& c, std::int64_t index)
   }
   t["files"] = {{"image", Sha256File(image_path)}, {"mask", Sha256File(mask_path)}, {"depth", Sha256File(depth_path)}};
   WriteTextFileAtomic((c.dir / paths.truth).string(), t.dump(1) + "\n");
+  LogDebug("dataset frame {}: render {:.0f} ms, truth {:.1f} ms, sensor {:.1f} ms, image/mask/depth files {:.1f} ms, "
+           "annotations + checksums + truth file {:.1f} ms",
+           paths.id, 1e3 * render_s, truth_ms, sensor_ms, write_ms, since(t1));
   return render_s;
 }
 
@@ -488,7 +504,7 @@ TrainingDatasetSummary GenerateTrainingDataset(const Scene& base, const DatasetS
   render.backend = ParseGlBackend(o.backend);
   render.depth = true;
   render.masks = true;
-  const FrameContext context{base, spec, o.seed, o.count, dir};
+  const FrameContext context{base, spec, o.seed, o.count, dir, o.workers == 1 ? 2 : 1};
   std::atomic<size_t> next{0};
   std::atomic<std::int64_t> done{already};
   std::atomic<bool> failed{false};

@@ -27,10 +27,10 @@ RenderedImage RenderCameraImage(Renderer& renderer, const Scene& scene, const Ca
 }
 
 StoredValues ToStoredValues(const RenderedImage& image, const Scene& scene, bool with_sensor,
-                            std::uint64_t frame_key) {
+                            std::uint64_t frame_key, int threads) {
   StoredValues out;
   if (with_sensor) {
-    SensorImage s = ApplySensor(image.value, image.width, image.height, scene.sensor, scene.seed, frame_key, 1);
+    SensorImage s = ApplySensor(image.value, image.width, image.height, scene.sensor, scene.seed, frame_key, threads);
     out.values = std::move(s.dn);
     out.bits = s.bits;
     return out;

@@ -27,8 +27,9 @@ struct StoredValues {
 
 // The sensor model of `scene` (seeded by scene.seed and frame_key) when
 // `with_sensor`, else round(clamp(value) x 65535) at 16 bits.
+// `threads` only splits the work: the values do not depend on it.
 StoredValues ToStoredValues(const RenderedImage& image, const Scene& scene, bool with_sensor,
-                            std::uint64_t frame_key);
+                            std::uint64_t frame_key, int threads = 1);
 
 nlohmann::json SensorToJson(const SensorOptions& sensor);
 
