@@ -66,6 +66,7 @@ std::vector<Key> Keys(DatasetSpec& s) {
       {"platform", "home_height_fraction", "home height of the effector, of r", 0.3, 5.0, {}, &o.home_height_fraction},
       {"platform", "leg_radius_fraction", "leg cylinder radius, of r (the rod is half of it)", 0.005, 0.2, {},
        &o.leg_radius_fraction},
+      {"platform", "rod_radius_ratio", "piston rod radius over the leg radius", 0.1, 0.95, {}, &o.rod_radius_ratio},
       {"platform", "parameter_perturbation_fraction",
        "uniform noise on the 30 kinematic parameters, times r (0: the drawn geometry as is)", 0, 0.05, {},
        &s.parameter_perturbation_fraction},

@@ -33,7 +33,13 @@ namespace sgcal {
 struct DatasetSpec {
   // platform
   std::string platform_source = "random";  // random | scene
-  RandomSceneOptions scene;                // platform, cameras, lights, materials of a random platform
+  // Platform, cameras, lights, materials of a random platform: `sgcal scene random`'s ranges, with the
+  // piston rod's radius drawn too.
+  RandomSceneOptions scene = [] {
+    RandomSceneOptions o;
+    o.rod_radius_ratio = {0.35, 0.65};
+    return o;
+  }();
   double parameter_perturbation_fraction = 0.0;  // uniform noise on the 30 parameters, times the base radius
   // poses
   double translation_half_range_fraction = 0.15;  // of the base radius, per axis

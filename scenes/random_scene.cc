@@ -16,6 +16,10 @@ constexpr std::uint64_t kRandomSceneStream = 0x5c3e;
 
 double Deg(double d) { return d * M_PI / 180.0; }
 double Draw(Rng& rng, const DrawRange& range) { return rng.Uniform(range.min, range.max); }
+// Drawn only when the range is open, so that the default draws stay those of earlier versions.
+double RodRatio(Rng& rng, const RandomSceneOptions& o) {
+  return o.rod_radius_ratio.min < o.rod_radius_ratio.max ? Draw(rng, o.rod_radius_ratio) : o.rod_radius_ratio.min;
+}
 const std::string& Pick(Rng& rng, const std::vector<std::string>& choices) {
   return choices[rng.UniformInt(choices.size())];
 }
@@ -53,7 +57,7 @@ std::optional<Scene> DrawScene(std::uint64_t seed, int attempt, const RandomScen
   s.q_max_m = stroke;
   const double leg_radius = r * Draw(rng, o.leg_radius_fraction);
   s.leg = LegShape{.radius_m = leg_radius, .section_start_m = 0.10 * min_home_length,
-                   .section_end_m = 0.68 * min_home_length, .rod_radius_m = 0.5 * leg_radius,
+                   .section_end_m = 0.68 * min_home_length, .rod_radius_m = RodRatio(rng, o) * leg_radius,
                    .joint_radius_m = 0.06 * r};
   s.plates = PlateShape{.base_radius_m = 1.3 * r, .base_thickness_m = 0.06 * r, .effector_radius_m = 1.25 * re,
                         .effector_thickness_m = 0.05 * r};
@@ -140,6 +144,7 @@ std::string RandomSceneOptions::Validate() const {
       range("non_planar_z_fraction", {0.0, non_planar_z_fraction}, 0.0, 0.5),
       range("home_height_fraction", home_height_fraction, 0.3, 5.0),
       range("leg_radius_fraction", leg_radius_fraction, 0.005, 0.2),
+      range("rod_radius_ratio", rod_radius_ratio, 0.1, 0.95),
       min_cameras >= 1 && max_cameras >= min_cameras && max_cameras <= 12
           ? "" : fmt::format("cameras: expected 1 <= min <= max <= 12, got {} and {}", min_cameras, max_cameras),
       range("focal_length_mm", focal_length_mm, 0.5, 500.0),

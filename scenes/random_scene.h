@@ -45,6 +45,7 @@ struct RandomSceneOptions {
   double non_planar_z_fraction = 0.08;             // up to this times r, per joint
   DrawRange home_height_fraction{1.2, 1.8};        // of r
   DrawRange leg_radius_fraction{0.035, 0.065};     // of r
+  DrawRange rod_radius_ratio{0.5, 0.5};            // piston rod radius over leg radius (drawn only when min < max)
   int min_cameras = 3, max_cameras = 6;
   DrawRange focal_length_mm{4.0, 16.0};
   double pixel_pitch_um = 4.65;
