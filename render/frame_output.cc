@@ -3,10 +3,71 @@
 #include <algorithm>
 #include <cmath>
 
+#include <limits>
+
 #include "render/distortion.h"
+#include "render/scene_mesh.h"
+#include "scenes/outline_visibility.h"
 #include "render/sensor_model.h"
 
 namespace sgcal {
+namespace {
+
+// The leg index (0 for none) of the first solid the ray through the output
+// pixel meets, the floor included: the mask's exact value at that pixel centre.
+std::uint8_t ExactLabel(const std::vector<CameraSolid>& solids, const Vec3& d, const Vec3& floor_point,
+                        const Vec3& floor_normal, double floor_half_m, const Iso3& T_base_camera) {
+  double best = std::numeric_limits<double>::infinity();
+  std::uint8_t label = 0;
+  for (const CameraSolid& s : solids) {
+    const double t = RayDistance(s, d);
+    if (t < best) {
+      best = t;
+      label = static_cast<std::uint8_t>(s.leg);
+    }
+  }
+  const double denom = floor_normal.dot(d);
+  if (std::abs(denom) > 1e-12) {
+    const double t = floor_normal.dot(floor_point) / denom;
+    const Vec3 p = T_base_camera * (t * d);
+    if (t > 0.0 && t < best && std::abs(p.x()) <= floor_half_m && std::abs(p.y()) <= floor_half_m) label = 0;
+  }
+  return label;
+}
+
+// Nearest-neighbour resampling puts a distorted mask's edges up to ~0.7 px
+// off; every pixel with another label in its 3 x 3 neighbourhood (all that can
+// be wrong) gets the exact label of its centre's ray instead.
+void RefineDistortedMask(const Scene& scene, const Camera& camera, const Iso3& T_base_effector,
+                         const DistortionRemap& remap, RenderedImage& image, const MeshOptions& mesh) {
+  const int W = image.width, H = image.height;
+  const Iso3 T_camera_base = camera.T_camera_base();
+  const std::vector<CameraSolid> solids =
+      SolidsInCamera(scene.platform, T_base_effector, T_camera_base, scene.distractors);
+  const Vec3 floor_point = T_camera_base * Vec3(0.0, 0.0, FloorHeight(scene.platform));
+  const Vec3 floor_normal = T_camera_base.linear() * Vec3::UnitZ();
+  const std::vector<std::uint8_t> nearest = image.mask;
+  const PinholeIntrinsics& w = remap.wide;
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const std::uint8_t m = nearest[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)];
+      bool edge = false;
+      for (int dv = -1; dv <= 1 && !edge; ++dv)
+        for (int du = -1; du <= 1 && !edge; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if (uu >= 0 && uu < W && vv >= 0 && vv < H)
+            edge = nearest[static_cast<size_t>(vv) * static_cast<size_t>(W) + static_cast<size_t>(uu)] != m;
+        }
+      if (!edge) continue;
+      const double xn = (static_cast<double>(remap.map_x.at<float>(v, u)) - w.cx) / w.fx;
+      const double yn = (static_cast<double>(remap.map_y.at<float>(v, u)) - w.cy) / w.fy;
+      image.mask[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)] =
+          ExactLabel(solids, Vec3(xn, yn, 1.0).normalized(), floor_point, floor_normal, mesh.floor_half_size_m,
+                     camera.T_base_camera);
+    }
+}
+
+}  // namespace
 
 RenderedImage RenderCameraImage(Renderer& renderer, const Scene& scene, const Camera& camera,
                                 const Iso3& T_base_effector) {
@@ -23,6 +84,7 @@ RenderedImage RenderCameraImage(Renderer& renderer, const Scene& scene, const Ca
   }
   image.width = camera.intrinsics.width;
   image.height = camera.intrinsics.height;
+  if (!image.mask.empty()) RefineDistortedMask(scene, camera, T_base_effector, remap, image, renderer.options().mesh);
   return image;
 }
 

@@ -11,10 +11,10 @@ Checks, per frame:
      line (2 px skipped at the run ends) is sampled (P = A + (s0 + t (s1 - s0)) u - eps_i R h_i, projected with
      the lens distortion); around each sample, pixel centres within 1.5 px along the local tangent and more
      than TOL px from it must be the leg (inside: the side of the other outline line, up to half the leg's
-     width) or not the leg (outside, up to 2.5 px). TOL is 0.5 px; for a distorted frame it is
-     max(0.5, 0.5 (|n.J e_u| + |n.J e_v|)) + 1e-3 with J the Jacobian of the distortion in pixels: the
-     distorted mask is resampled with nearest-neighbour lookup from a wide undistorted render of the same
-     fx, fy (render/distortion.h), so a mask pixel holds the label of a point up to half a wide pixel away
+     width) or not the leg (outside, up to 2.5 px). TOL is 0.5 px on every frame: a distorted frame's mask,
+     resampled nearest from a wide undistorted render (render/distortion.h, edges up to ~0.7 px off), is
+     made exact along its label edges by ray casting (render/frame_output.h); the offsets are still reported
+     against that resampling's reach, half a wide pixel
      per axis. Inside pixels that are not the leg are accepted only when the depth image shows a nearer
      part there (another leg, a joint ball or a plate in front of the leg's inside), and are reported.
      The tightest band (the largest |distance| of any disagreeing pixel centre, whatever its distance) is
@@ -268,14 +268,16 @@ def check_outline(frame_id, t, mask, depth_path, st, problems, verbose):
                 st.samples += len(ts)
                 r = int(math.ceil(max(INSIDE_DEPTH_PX, OUTSIDE_DEPTH_PX) + ALONG_PX)) + 1
                 for k in range(len(ts)):
+                    # Distorted masks are exact along their edges too (render/frame_output.h casts the edge
+                    # pixels' rays), so one tolerance holds for every frame. The resampling bound is still
+                    # computed, to report how far inside it the offsets lie.
                     if distorted:
                         J = distortion_jacobian_px(K, d, P[k])
                         nj = inward[k] @ J
                         bound = 0.5 * (abs(nj[0]) + abs(nj[1]))  # nearest-neighbour resampling's reach
-                        tol = max(TOL_PX, bound) + 1e-3
                     else:
                         bound = 0.0
-                        tol = TOL_PX
+                    tol = TOL_PX
                     st.tol_max = max(st.tol_max, tol)
                     cx, cy = p[k]
                     xs = np.arange(int(math.floor(cx)) - r, int(math.floor(cx)) + r + 2)
@@ -523,7 +525,7 @@ def main():
     print(f"(a) RLE: {st.legs_rle} leg masks decoded, {st.annotations} coco annotations checked")
     print(f"(b) outline: {st.legs_outline} in_view legs, {st.runs} visible runs, {st.samples} samples, "
           f"{st.pixels} pixel centres checked beyond the tolerance ({st.pixels_in} inside, {st.pixels_out} outside; "
-          f"tolerance 0.5 px, up to {st.tol_max:.3f} px on distorted frames)")
+          f"tolerance {st.tol_max:.3f} px on every frame)")
     print(f"    agree: {st.agree}/{st.pixels} = {frac:.6f}; inside pixels covered by a nearer part (depth): "
           f"{st.occluded_inside}; disagreeing: {st.disagree}")
     print(f"    mask boundary offset from the analytic outline (largest |distance| of a disagreeing pixel centre, "
