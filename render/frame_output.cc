@@ -13,10 +13,15 @@
 namespace sgcal {
 namespace {
 
-// The leg index (0 for none) of the first solid the ray through the output
-// pixel meets, the floor included: the mask's exact value at that pixel centre.
-std::uint8_t ExactLabel(const std::vector<CameraSolid>& solids, const Vec3& d, const Vec3& floor_point,
-                        const Vec3& floor_normal, double floor_half_m, const Iso3& T_base_camera) {
+struct ExactHit {
+  std::uint8_t label = 0;  // leg index, 0 for none
+  float depth_m = 0.0f;    // camera z of the hit, 0 for none
+};
+
+// The first solid the ray d (unit, camera frame) through a pixel centre meets,
+// the floor included: the mask's and the depth's exact values there.
+ExactHit ExactLabel(const std::vector<CameraSolid>& solids, const Vec3& d, const Vec3& floor_point,
+                    const Vec3& floor_normal, double floor_half_m, const Iso3& T_base_camera) {
   double best = std::numeric_limits<double>::infinity();
   std::uint8_t label = 0;
   for (const CameraSolid& s : solids) {
@@ -30,14 +35,18 @@ std::uint8_t ExactLabel(const std::vector<CameraSolid>& solids, const Vec3& d, c
   if (std::abs(denom) > 1e-12) {
     const double t = floor_normal.dot(floor_point) / denom;
     const Vec3 p = T_base_camera * (t * d);
-    if (t > 0.0 && t < best && std::abs(p.x()) <= floor_half_m && std::abs(p.y()) <= floor_half_m) label = 0;
+    if (t > 0.0 && t < best && std::abs(p.x()) <= floor_half_m && std::abs(p.y()) <= floor_half_m) {
+      label = 0;
+      best = t;
+    }
   }
-  return label;
+  return {label, std::isfinite(best) ? static_cast<float>(best * d.z()) : 0.0f};
 }
 
 // Nearest-neighbour resampling puts a distorted mask's edges up to ~0.7 px
 // off; every pixel with another label in its 3 x 3 neighbourhood (all that can
-// be wrong) gets the exact label of its centre's ray instead.
+// be wrong) gets the exact label of its centre's ray instead, and its depth
+// too (so that the mask and the depth agree there).
 void RefineDistortedMask(const Scene& scene, const Camera& camera, const Iso3& T_base_effector,
                          const DistortionRemap& remap, RenderedImage& image, const MeshOptions& mesh) {
   const int W = image.width, H = image.height;
@@ -61,9 +70,11 @@ void RefineDistortedMask(const Scene& scene, const Camera& camera, const Iso3& T
       if (!edge) continue;
       const double xn = (static_cast<double>(remap.map_x.at<float>(v, u)) - w.cx) / w.fx;
       const double yn = (static_cast<double>(remap.map_y.at<float>(v, u)) - w.cy) / w.fy;
-      image.mask[static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u)] =
-          ExactLabel(solids, Vec3(xn, yn, 1.0).normalized(), floor_point, floor_normal, mesh.floor_half_size_m,
-                     camera.T_base_camera);
+      const ExactHit hit = ExactLabel(solids, Vec3(xn, yn, 1.0).normalized(), floor_point, floor_normal,
+                                      mesh.floor_half_size_m, camera.T_base_camera);
+      const size_t i = static_cast<size_t>(v) * static_cast<size_t>(W) + static_cast<size_t>(u);
+      image.mask[i] = hit.label;
+      if (!image.depth_m.empty()) image.depth_m[i] = hit.depth_m;
     }
 }
 

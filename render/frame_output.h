@@ -16,10 +16,10 @@
 namespace sgcal {
 
 // The frame of `scene` through `camera` at T_base_effector, at the camera's
-// own resolution and distortion. A distorted camera's depth is resampled
-// nearest from the wide render (its edges within ~0.7 px); its mask too, then
-// made exact along every label edge by casting the pixel centres' rays at the
-// scene's solids (scenes/outline_visibility.h).
+// own resolution and distortion. A distorted camera's mask and depth are
+// resampled nearest from the wide render (edges within ~0.7 px), then made
+// exact along every edge of the mask by casting the pixel centres' rays at the
+// scene's solids and floor (scenes/outline_visibility.h).
 RenderedImage RenderCameraImage(Renderer& renderer, const Scene& scene, const Camera& camera,
                                 const Iso3& T_base_effector);
 
