@@ -94,6 +94,22 @@ class MeshBuilder {
     }
   }
 
+  // A box from `from` to `to`, +- half_width along `side`, +- half_depth along axis x side.
+  void Box(const Vec3& from, const Vec3& to, const Vec3& side, double half_width, double half_depth,
+           std::int32_t material) {
+    const Vec3 u = (to - from).normalized(), v = side.normalized(), w = u.cross(v);
+    auto corner = [&](int i) {
+      return Vec3(((i & 4) ? to : from) + ((i & 1) ? half_width : -half_width) * v +
+                  ((i & 2) ? half_depth : -half_depth) * w);
+    };
+    Quad(corner(0), corner(1), corner(3), corner(2), -u, material);
+    Quad(corner(4), corner(6), corner(7), corner(5), u, material);
+    Quad(corner(0), corner(4), corner(5), corner(1), -w, material);
+    Quad(corner(2), corner(3), corner(7), corner(6), w, material);
+    Quad(corner(0), corner(2), corner(6), corner(4), -v, material);
+    Quad(corner(1), corner(5), corner(7), corner(3), v, material);
+  }
+
   void Quad(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n, std::int32_t material) {
     Vertex(a, n, a.x(), a.y(), material, 0);
     Vertex(b, n, b.x(), b.y(), material, 0);
@@ -127,7 +143,9 @@ PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T, const Is
     solids.push_back(s);
   }
   for (const Solid& solid : solids) {
-    if (solid.kind == Solid::Kind::kSphere) {
+    if (solid.kind == Solid::Kind::kBox) {
+      b.Box(solid.from_base, solid.to_base, solid.side_base, solid.radius_m, solid.half_depth_m, solid.material);
+    } else if (solid.kind == Solid::Kind::kSphere) {
       b.Sphere(solid.from_base, solid.radius_m, o.sphere_segments, solid.material, solid.leg);
     } else if (solid.leg == 0) {
       b.Cylinder(solid.from_base, solid.to_base, solid.radius_m, o.plate_segments, solid.caps, solid.material, 0);

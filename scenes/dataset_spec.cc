@@ -104,7 +104,7 @@ std::vector<Key> Keys(DatasetSpec& s) {
       {"background", "grey", "backdrop base colour (grey)", 0, 1, {}, &o.background_grey},
       {"background", "textures", "backdrop textures, one drawn uniformly (plain: none)", 0, 0, kTextures,
        &s.background_textures},
-      {"distractors", "count", "objects that are not legs around the platform (cylinders, cables, spheres)", 0, 50,
+      {"distractors", "count", "objects that are not legs around the platform (cylinders, cables, boxes, spheres)", 0, 50,
        {}, IntMinMax{&s.min_distractors, &s.max_distractors}},
       {"distractors", "radius_fraction", "a distractor cylinder's or sphere's radius, of r", 0.001, 1.0, {},
        &s.distractor_radius_fraction},
@@ -113,6 +113,8 @@ std::vector<Key> Keys(DatasetSpec& s) {
       {"distractors", "cable_probability", "a cylinder is a cable: its radius times 0.15", 0, 1, {},
        &s.cable_probability},
       {"distractors", "sphere_probability", "a distractor is a sphere", 0, 1, {}, &s.sphere_probability},
+      {"distractors", "box_probability", "else a box (its length by 2 radii by 1-4 radii)", 0, 1, {},
+       &s.box_probability},
       {"distractors", "materials", "distractor materials, one drawn uniformly (the platform's parts)", 0, 0,
        {"leg_body", "leg_rod", "joints", "base_plate", "effector_plate"}, &s.distractor_materials},
       {"distractors", "occluder_probability",
@@ -254,7 +256,9 @@ double DistanceToSolid(const Vec3& p, const Solid& s) {
   if (s.kind == Solid::Kind::kSphere) return (p - s.from_base).norm() - s.radius_m;
   const Vec3 d = s.to_base - s.from_base;
   const double t = std::clamp((p - s.from_base).dot(d) / d.squaredNorm(), 0.0, 1.0);
-  return (p - (s.from_base + t * d)).norm() - s.radius_m;
+  // A box within its circumscribed cylinder: the distance to that is a lower bound.
+  const double r = s.kind == Solid::Kind::kBox ? std::hypot(s.radius_m, s.half_depth_m) : s.radius_m;
+  return (p - (s.from_base + t * d)).norm() - r;
 }
 
 double BaseRadius(const Platform& platform) {
@@ -422,6 +426,16 @@ DatasetFrame DrawDatasetFrame(const DatasetSpec& spec, const Scene& base, std::u
     s.from_base = centre;
     if (rng.Uniform01() < spec.sphere_probability) {
       s.kind = Solid::Kind::kSphere;
+    } else if (rng.Uniform01() < spec.box_probability) {
+      s.kind = Solid::Kind::kBox;
+      const Vec3 axis = direction();
+      const double length = r * rng.Uniform(spec.distractor_length_fraction.min, spec.distractor_length_fraction.max);
+      s.from_base = centre - 0.5 * length * axis;
+      s.to_base = centre + 0.5 * length * axis;
+      s.side_base = direction().cross(axis);
+      if (s.side_base.norm() < 1e-6) s.side_base = axis.unitOrthogonal();
+      s.side_base.normalize();
+      s.half_depth_m = s.radius_m * rng.Uniform(0.5, 2.0);
     } else {
       if (rng.Uniform01() < spec.cable_probability) s.radius_m *= 0.15;
       const Vec3 axis = direction();

@@ -50,12 +50,13 @@ struct DatasetSpec {
   double light_colour_jitter = 0.0;     // RGB of each light times U[1 - c, 1] per channel
   // background
   std::vector<std::string> background_textures{"none"};  // drawn uniformly
-  // distractors: cylinders (rods, cables) and spheres that are not legs, around the platform
+  // distractors: cylinders (rods, cables), boxes and spheres that are not legs, around the platform
   int min_distractors = 0, max_distractors = 2;
   DrawRange distractor_radius_fraction{0.02, 0.08};  // of r
   DrawRange distractor_length_fraction{0.3, 1.5};    // of r
   double cable_probability = 0.3;                    // a thin cylinder: radius x 0.15
   double sphere_probability = 0.2;
+  double box_probability = 0.2;                      // a box: the length by 2 radius by 1-4 radius
   std::vector<std::string> distractor_materials{"leg_body", "leg_rod", "joints", "base_plate"};
   double occluder_probability = 0.2;  // one more cylinder between the camera and the platform
   // sensor (scenes/sensor.h): drawn per frame

@@ -42,6 +42,27 @@ double RaySphere(const Vec3& d, const Vec3& c, double R) {
   return t0 > 0.0 ? t0 : (t1 > 0.0 ? t1 : kNoHit);
 }
 
+// Smallest t > 0 where the ray t d meets the box [0, L] x [-a, a] x [-b, b] in
+// the frame (u, v, u x v) at P0 (slabs).
+double RayBox(const Vec3& d, const Vec3& P0, const Vec3& u, const Vec3& v, double L, double a, double b) {
+  const Vec3 w = u.cross(v);
+  const Vec3 o(-P0.dot(u), -P0.dot(v), -P0.dot(w)), dir(d.dot(u), d.dot(v), d.dot(w));
+  const double lo[3] = {0.0, -a, -b}, hi[3] = {L, a, b};
+  double t0 = 0.0, t1 = kNoHit;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(dir[i]) < 1e-15) {
+      if (o[i] < lo[i] || o[i] > hi[i]) return kNoHit;
+      continue;
+    }
+    double ta = (lo[i] - o[i]) / dir[i], tb = (hi[i] - o[i]) / dir[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return kNoHit;
+  }
+  return t0 > 0.0 ? t0 : (t1 > 0.0 ? t1 : kNoHit);
+}
+
 }  // namespace
 
 std::vector<CameraSolid> SolidsInCamera(const Platform& platform, const Iso3& T, const Iso3& T_camera_base,
@@ -52,17 +73,23 @@ std::vector<CameraSolid> SolidsInCamera(const Platform& platform, const Iso3& T,
   for (const Solid& s : solids) {
     const Vec3 a = T_camera_base * s.from_base;
     if (s.kind == Solid::Kind::kSphere) {
-      out.push_back({s.kind, a, Vec3::Zero(), 0.0, s.radius_m, s.leg});
+      out.push_back({s.kind, a, Vec3::Zero(), 0.0, s.radius_m, s.leg, Vec3::Zero(), 0.0});
     } else {
       const Vec3 b = T_camera_base * s.to_base;
-      out.push_back({s.kind, a, (b - a).normalized(), (b - a).norm(), s.radius_m, s.leg});
+      out.push_back({s.kind, a, (b - a).normalized(), (b - a).norm(), s.radius_m, s.leg,
+                     T_camera_base.linear() * s.side_base, s.half_depth_m});
     }
   }
   return out;
 }
 
 double RayDistance(const CameraSolid& s, const Vec3& d) {
-  return s.kind == Solid::Kind::kCylinder ? RayCylinder(d, s.p, s.u, s.length_m, s.radius_m) : RaySphere(d, s.p, s.radius_m);
+  switch (s.kind) {
+    case Solid::Kind::kCylinder: return RayCylinder(d, s.p, s.u, s.length_m, s.radius_m);
+    case Solid::Kind::kSphere: return RaySphere(d, s.p, s.radius_m);
+    case Solid::Kind::kBox: return RayBox(d, s.p, s.u, s.v, s.length_m, s.radius_m, s.half_depth_m);
+  }
+  return kNoHit;
 }
 
 bool HiddenByOtherPart(const std::vector<CameraSolid>& solids, const Vec3& P, int leg) {
@@ -99,8 +126,11 @@ std::array<std::vector<OutlineSample>, 2> ClassifyOutline(const std::vector<Came
     const Vec2 dir = (seg[1] - seg[0]).normalized();
     const double len = (seg[1] - seg[0]).norm();
     for (const CameraSolid& s : solids) {
-      const Vec3 c = s.kind == Solid::Kind::kCylinder ? Vec3(s.p + 0.5 * s.length_m * s.u) : s.p;
-      const double rb = s.kind == Solid::Kind::kCylinder ? std::hypot(0.5 * s.length_m, s.radius_m) : s.radius_m;
+      const Vec3 c = s.kind == Solid::Kind::kSphere ? s.p : Vec3(s.p + 0.5 * s.length_m * s.u);
+      const double rb = s.kind == Solid::Kind::kSphere ? s.radius_m
+                        : s.kind == Solid::Kind::kCylinder
+                            ? std::hypot(0.5 * s.length_m, s.radius_m)
+                            : std::hypot(0.5 * s.length_m, std::hypot(s.radius_m, s.half_depth_m));
       if (c.z() - rb <= 1e-6) { near.push_back(&s); continue; }
       // |(x + v)/(z + v_z) - x/z| <= rb (z + |c_xy|) / (z (z - rb)) for |v| <= rb (normalised image).
       const double r_px = std::max(k.fx, k.fy) * rb * (c.z() + c.head<2>().norm()) / (c.z() * (c.z() - rb));

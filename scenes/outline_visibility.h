@@ -31,9 +31,11 @@ namespace sgcal {
 struct CameraSolid {
   Solid::Kind kind = Solid::Kind::kCylinder;
   Vec3 p = Vec3::Zero();  // cylinder start or sphere centre
-  Vec3 u = Vec3::Zero();  // cylinder axis (unit)
-  double length_m = 0.0, radius_m = 0.0;
+  Vec3 u = Vec3::Zero();  // cylinder or box axis (unit)
+  double length_m = 0.0, radius_m = 0.0;  // box: radius_m is the half size along v
   std::int32_t leg = 0;   // owning leg (1..6) or 0
+  Vec3 v = Vec3::Zero();  // box: side direction (unit, normal to u)
+  double half_depth_m = 0.0;  // box: half size along u x v
 };
 
 // The platform's solids at T_base_effector, then `extra` (base frame, e.g. a scene's distractors).

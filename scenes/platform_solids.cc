@@ -10,10 +10,10 @@ std::vector<Solid> PlatformSolids(const Platform& platform, const Iso3& T) {
   const LegState legs = InverseKinematics(platform, T);
   auto cylinder = [&out](const Vec3& from, const Vec3& to, double radius, std::int32_t material, std::int32_t id,
                          bool caps) {
-    out.push_back({Solid::Kind::kCylinder, from, to, radius, material, id, caps});
+    out.push_back({Solid::Kind::kCylinder, from, to, radius, material, id, caps, Vec3::UnitX(), 0.0});
   };
   auto sphere = [&out](const Vec3& centre, double radius) {
-    out.push_back({Solid::Kind::kSphere, centre, centre, radius, kPartJoint, 0, false});
+    out.push_back({Solid::Kind::kSphere, centre, centre, radius, kPartJoint, 0, false, Vec3::UnitX(), 0.0});
   };
   for (int j = 0; j < 6; ++j) {
     const auto k = static_cast<size_t>(j);

@@ -28,14 +28,19 @@ enum SolidPart : std::int32_t {
 };
 
 struct Solid {
-  enum class Kind { kCylinder, kSphere };
+  // A box (only among a scene's distractors) spans from_base -> to_base along
+  // its axis, +- radius_m along side_base (unit, normal to the axis) and
+  // +- half_depth_m along axis x side.
+  enum class Kind { kCylinder, kSphere, kBox };
   Kind kind = Kind::kCylinder;
-  Vec3 from_base = Vec3::Zero();  // cylinder start, or sphere centre
-  Vec3 to_base = Vec3::Zero();    // cylinder end
-  double radius_m = 0.0;
+  Vec3 from_base = Vec3::Zero();  // cylinder or box start, or sphere centre
+  Vec3 to_base = Vec3::Zero();    // cylinder or box end
+  double radius_m = 0.0;          // box: half width along side_base
   std::int32_t material = 0;      // SolidPart
   std::int32_t leg = 0;           // 1..6 for the legs' cylinders, 0 otherwise
   bool caps = false;              // closed ends (cylinders)
+  Vec3 side_base = Vec3::UnitX();  // box
+  double half_depth_m = 0.0;       // box
 };
 
 std::vector<Solid> PlatformSolids(const Platform& platform, const Iso3& T_base_effector);

@@ -1,5 +1,10 @@
 #include "scenes/outline_visibility.h"
 
+#include <cmath>
+#include <limits>
+
+#include "scenes/random.h"
+
 #include <gtest/gtest.h>
 
 #include "scenes/errors.h"
@@ -83,8 +88,8 @@ TEST(OutlineVisibilityTest, ALegInFrontHidesTheOutlineBehindIt) {
   const Vec3 u(0, -1, 0);
   const double R = 0.01;
   std::vector<CameraSolid> solids = {
-      {Solid::Kind::kCylinder, Vec3(0.0, 0.1, 1.0), u, 0.2, R, 1},    // in front
-      {Solid::Kind::kCylinder, Vec3(0.0, 0.1, 2.0), u, 0.2, R, 2}};   // behind
+      {Solid::Kind::kCylinder, Vec3(0.0, 0.1, 1.0), u, 0.2, R, 1, Vec3::Zero(), 0.0},    // in front
+      {Solid::Kind::kCylinder, Vec3(0.0, 0.1, 2.0), u, 0.2, R, 2, Vec3::Zero(), 0.0}};   // behind
   const auto behind = ProjectLeg(k, Vec3(0.0, 0.1, 2.0), u, R, 0.0, 0.2);
   const auto front = ProjectLeg(k, Vec3(0.0, 0.1, 1.0), u, R, 0.0, 0.2);
   ASSERT_TRUE(behind && front);
@@ -103,6 +108,41 @@ TEST(OutlineVisibilityTest, ALegInFrontHidesTheOutlineBehindIt) {
   // One outline of the front leg, over the half of its length that the leg behind (twice as far, so half
   // as long in the image) spans: 48 of 96 samples, +-1 for where the ends fall.
   EXPECT_NEAR(crowded, 48, 1);
+}
+
+// A box 0.2 m long (along x) by 2 a = 0.1 m (along y) by 2 b = 0.06 m (along z), its near face at z = 2 - 0.03.
+TEST(OutlineVisibilityTest, RaysMeetABoxAtItsFaces) {
+  const CameraSolid box{Solid::Kind::kBox, Vec3(-0.1, 0.0, 2.0), Vec3::UnitX(), 0.2, 0.05, 0, Vec3::UnitY(), 0.03};
+  EXPECT_NEAR(RayDistance(box, Vec3::UnitZ()), 1.97, 1e-12);  // straight at the near face
+  const Vec3 d = Vec3(0.09, -0.045, 1.97).normalized();       // near a corner of that face, inside it
+  EXPECT_NEAR(RayDistance(box, d), Vec3(0.09, -0.045, 1.97).norm(), 1e-12);
+  EXPECT_TRUE(std::isinf(RayDistance(box, Vec3(0.11, 0.0, 1.97).normalized())));  // beside it
+  EXPECT_TRUE(std::isinf(RayDistance(box, -Vec3::UnitZ())));  // behind the camera
+  // A grazing ray along the side face x = 0.1 beyond the near face's corner meets the side face.
+  const Vec3 s = Vec3(0.1, 0.0, 2.0).normalized();
+  EXPECT_NEAR(RayDistance(box, s), 1.97 * s.norm() / s.z(), 1e-9);
+  // The slab answer against brute-force marching along the ray, for random rays through the box's neighbourhood.
+  Rng rng(3, 7);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 dir = Vec3(rng.Uniform(-0.15, 0.15), rng.Uniform(-0.08, 0.08), 2.0).normalized();
+    double march = std::numeric_limits<double>::infinity();
+    for (double t = 1.9; t < 2.2; t += 1e-5) {
+      const Vec3 p = t * dir;
+      if (p.x() >= -0.1 && p.x() <= 0.1 && std::abs(p.y()) <= 0.05 && std::abs(p.z() - 2.0) <= 0.03) {
+        march = t;
+        break;
+      }
+    }
+    const double slab = RayDistance(box, dir);
+    if (std::isinf(march)) {
+      EXPECT_TRUE(std::isinf(slab)) << i;
+    } else {
+      ++hits;
+      EXPECT_NEAR(slab, march, 2e-5) << i;
+    }
+  }
+  EXPECT_GT(hits, 500);
 }
 
 TEST(RandomSceneTest, SeededDrawsAreValidVariedAndReproducible) {
