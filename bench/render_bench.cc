@@ -19,9 +19,10 @@ const Scene& TheScene() {
   return s;
 }
 
-void RenderFrame(benchmark::State& state, Shading shading, int msaa) {
+void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa = 1) {
   RenderOptions o;
   o.shading = shading;
+  o.samples_per_pixel = samples;
   o.msaa_samples = msaa;
   Renderer r(o);
   const Scene& s = TheScene();
@@ -30,9 +31,15 @@ void RenderFrame(benchmark::State& state, Shading shading, int msaa) {
     benchmark::DoNotOptimize(img.value.data());
   }
 }
-void BM_RenderFlat16(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 1); }
-void BM_RenderPhotoreal16(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1); }
-void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 4); }
+// The default: one pass, exact coverage of the legs' silhouettes.
+void BM_RenderFlat(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 1); }
+void BM_RenderPhotoreal(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1); }
+// Supersampling: 16 point-sampled passes (the former default), and 4 passes of 4-sample MSAA.
+void BM_RenderFlat16(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 16); }
+void BM_RenderPhotoreal16(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16); }
+void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16, 4); }
+BENCHMARK(BM_RenderFlat)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotoreal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlat16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16Msaa4)->Unit(benchmark::kMillisecond);

@@ -22,7 +22,7 @@ struct RenderArgs {
   std::string shading = "photoreal";
   std::string backend = "osmesa";
   int shots = 1;
-  int samples = 16;
+  int samples = 1;
   int msaa = 1;
   std::string format = "png";
   bool exr = false, depth = false, masks = false;
@@ -83,9 +83,9 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::IsMember({"osmesa", "egl"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement, each with its own noise (default 1)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--samples", a->samples, "Samples per pixel for antialiasing (default 16)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--samples", a->samples, "Samples per pixel (default 1: one pass with exact coverage of the legs' silhouettes; N > 1: N point-sampled supersampling passes)")->check(CLI::Range(1, 4096));
   cmd->add_option("--msaa", a->msaa,
-                  "MSAA samples per pass: 1 (default, exact stratified sampling) or 4 (faster photoreal, coarser edges)")
+                  "MSAA samples per pass with --samples N > 1: 1 (default, stratified point samples) or 4 (faster, coarser edges)")
       ->check(CLI::IsMember({1, 4}));
   cmd->add_option("--format", a->format, "Image format: png (default) or tiff")->check(CLI::IsMember({"png", "tiff"}));
   cmd->add_flag("--exr", a->exr, "Also write the linear luminance as 32-bit float EXR (K and pose in its header)");

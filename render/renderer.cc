@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <array>
 
 #include <cmath>
 #include <cstddef>
@@ -95,6 +96,30 @@ GLuint MakeFramebuffer(const GlFunctions& gl, GLuint color, GLuint depth) {
   if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RunError("renderer: framebuffer incomplete");
   return f;
+}
+
+// The two silhouette lines of a cylinder (axis through A, unit u, radius R,
+// camera frame) in pixels: (a, b, c) with a^2 + b^2 = 1, positive inside.
+// The tangent planes through the camera centre contain u; with w the foot of
+// the perpendicular from the centre to the axis (D = |w|), their unit normals
+// are h = (R / D) w / D +- sqrt(1 - R^2 / D^2) u x w / D, so that h.A = R;
+// a pixel p lies on a plane's image where h . K^-1 (p, 1) = 0.
+std::array<Eigen::Vector3d, 2> SilhouetteLines(const Vec3& A, const Vec3& u, double R, const PinholeIntrinsics& k) {
+  const Vec3 w = A - A.dot(u) * u;
+  const double D = w.norm();
+  std::array<Eigen::Vector3d, 2> lines;
+  if (D <= R * (1.0 + 1e-9)) {  // the camera is inside: everything is covered
+    lines.fill(Eigen::Vector3d(0.0, 0.0, 1e6));
+    return lines;
+  }
+  const Vec3 ew = w / D, ev = u.cross(ew);
+  const double c = R / D, s = std::sqrt(1.0 - c * c);
+  for (int i = 0; i < 2; ++i) {
+    const Vec3 h = c * ew + (i == 0 ? s : -s) * ev;
+    Eigen::Vector3d l(h.x() / k.fx, h.y() / k.fy, h.z() - h.x() * k.cx / k.fx - h.y() * k.cy / k.fy);
+    lines[static_cast<size_t>(i)] = l / l.head<2>().norm();
+  }
+  return lines;
 }
 
 void SetMatrix(const GlFunctions& gl, GLuint program, const char* name, const Eigen::Matrix4f& M) {
@@ -217,6 +242,8 @@ struct Renderer::Frame {
   float background = 0.0f;
   bool flat = false;
   int mode = 0;                              // shading program: 0 flat, 1 photoreal (2: depth and masks)
+  bool analytic = false;                     // one pass, exact coverage of the cylinders' silhouettes
+  std::vector<size_t> far_to_near;           // the cylinders in drawing order
   std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
   Eigen::Matrix4f light_vp[kMaxLights];      // their shadow-map view-projections
 };
@@ -233,7 +260,20 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
   f.W = k.width;
   f.H = k.height;
   f.T_camera_base = camera.T_camera_base();
-  f.mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, options_.mesh, scene.distractors);
+  f.analytic = options_.samples_per_pixel == 1 && options_.msaa_samples == 1;
+  MeshOptions mesh_options = options_.mesh;
+  if (f.analytic) mesh_options.impostor_margin_per_m = 1.5 / std::min(k.fx, k.fy);
+  f.mesh = BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, mesh_options, scene.distractors);
+  // Far to near, so that each cylinder's partly covered pixels blend over what lies behind it.
+  f.far_to_near.resize(f.mesh.cylinders.size());
+  for (size_t i = 0; i < f.far_to_near.size(); ++i) f.far_to_near[i] = i;
+  std::stable_sort(f.far_to_near.begin(), f.far_to_near.end(), [&f](size_t a, size_t b) {
+    const auto mid = [&f](size_t i) {
+      const CylinderImpostor& c = f.mesh.cylinders[i];
+      return (c.start_camera + 0.5 * c.length_m * c.u_camera).norm();
+    };
+    return mid(a) > mid(b);
+  });
   for (const MeshVertex& v : f.mesh.vertices)  // 1.25 x the farthest vertex (impostor boxes included)
     f.far_m = std::max(f.far_m, 1.25 * static_cast<double>(v.p_camera[2]));
   Gl& g = *gl_;
@@ -378,6 +418,7 @@ void Renderer::SetSharedUniforms(const Frame& f) {
     gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
     gl.Uniform1f(gl.GetUniformLocation(program, "u_image_height"), static_cast<float>(f.H));
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_prefilter"), f.analytic ? 1 : 0);
     for (size_t i = 0; i < f.lights.size(); ++i) {
       const std::string idx = fmt::format("[{}]", i);
       gl.Uniform1i(gl.GetUniformLocation(program, ("u_light_type" + idx).c_str()),
@@ -390,6 +431,14 @@ void Renderer::SetSharedUniforms(const Frame& f) {
       gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_power" + idx).c_str()), static_cast<float>(power.x()),
                    static_cast<float>(power.y()), static_cast<float>(power.z()));
       SetMatrix(gl, program, ("u_light_vp" + idx).c_str(), f.light_vp[i]);
+      // One pass: an area light is shaded from its centre, its specular lobe widened by its radius
+      // (shaders.cc); supersampling moves the light's point from pass to pass instead.
+      const Vec3 pc = f.T_camera_base * f.lights[i]->position_in_base;
+      gl.Uniform3f(gl.GetUniformLocation(program, ("u_light_pos" + idx).c_str()), static_cast<float>(pc.x()),
+                   static_cast<float>(pc.y()), static_cast<float>(pc.z()));
+      const double radius_m =
+          f.analytic && f.lights[i]->type == Light::Type::kArea ? std::sqrt(area / M_PI) : 0.0;
+      gl.Uniform1f(gl.GetUniformLocation(program, ("u_light_radius" + idx).c_str()), static_cast<float>(radius_m));
       gl.Uniform1i(gl.GetUniformLocation(program, ("u_shadow" + idx).c_str()), static_cast<GLint>(i));
     }
   }
@@ -419,7 +468,20 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
   gl.Enable(GL_SAMPLE_SHADING);
   gl.MinSampleShading(1.0f);
-  for (const CylinderImpostor& c : f.mesh.cylinders) {
+  const bool analytic = f.analytic && m != 2;
+  gl.Uniform1i(gl.GetUniformLocation(cyl, "u_analytic"), analytic ? 1 : 0);
+  if (analytic) {
+    gl.Enable(GL_BLEND);
+    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  }
+  for (const size_t index : f.far_to_near) {
+    const CylinderImpostor& c = f.mesh.cylinders[index];
+    if (analytic) {
+      const auto lines = SilhouetteLines(c.start_camera, c.u_camera, c.radius_m, f.k);
+      for (int i = 0; i < 2; ++i)
+        gl.Uniform3f(gl.GetUniformLocation(cyl, i == 0 ? "u_line1" : "u_line2"), static_cast<float>(lines[static_cast<size_t>(i)].x()),
+                     static_cast<float>(lines[static_cast<size_t>(i)].y()), static_cast<float>(lines[static_cast<size_t>(i)].z()));
+    }
     gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
                  static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
     gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_axis"), static_cast<float>(c.u_camera.x()),
@@ -428,6 +490,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
     gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
     gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
   }
+  gl.Disable(GL_BLEND);
   gl.Disable(GL_SAMPLE_SHADING);
 }
 
@@ -450,8 +513,8 @@ void Renderer::AccumulatePasses(const Frame& f) {
     gl.ClearColor(f.background, f.background, f.background, 1.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (!f.flat) {
-      // This pass's point on each area light (stratified like the pixel samples).
+    if (!f.flat && !f.analytic) {
+      // Supersampling: this pass's point on each area light (stratified like the pixel samples).
       for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
         gl.UseProgram(program);
         for (size_t i = 0; i < f.lights.size(); ++i) {

@@ -40,7 +40,7 @@ inline constexpr float kFlatValues[kNumMaterialSlots] = {1.0f, 0.75f, 0.6f, 0.35
 
 struct RenderOptions {
   Shading shading = Shading::kPhotoreal;
-  int samples_per_pixel = 16;   // N (>= 1)
+  int samples_per_pixel = 1;    // N (>= 1); 1: one pass with exact coverage of the legs' silhouettes
   int msaa_samples = 1;         // M: MSAA samples per pass, 1 or 4 (4 needs N a multiple of 4)
   GlBackend backend = GlBackend::kOsmesa;
   int shadow_map_size = 2048;

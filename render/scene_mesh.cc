@@ -1,5 +1,6 @@
 #include "render/scene_mesh.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "scenes/kinematics.h"
@@ -78,10 +79,12 @@ class MeshBuilder {
   }
 
   // Bounding box of a cylinder, for ray casting.
-  void CylinderBox(const Vec3& from, const Vec3& to, double radius, std::int32_t material, std::int32_t leg) {
+  void CylinderBox(const Vec3& from, const Vec3& to, double radius, double margin_per_m, std::int32_t material,
+                   std::int32_t leg) {
     const Vec3 axis = (to - from).normalized();
     const Vec3 e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
-    const double r = radius * 1.02;
+    const double z_max = std::max((T_ * from).z(), (T_ * to).z()) + radius;
+    const double r = std::max(radius * 1.02, radius + margin_per_m * std::max(z_max, 0.0));
     Vec3 c[8];
     for (int i = 0; i < 8; ++i) {
       const Vec3 end = (i & 4) ? Vec3(to + 1e-4 * axis) : Vec3(from - 1e-4 * axis);
@@ -167,7 +170,7 @@ PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T, const Is
     imp.material = c.material;
     imp.leg = c.leg;
     imp.first_vertex = static_cast<int>(mesh.size());
-    b.CylinderBox(c.from_base, c.to_base, c.radius_m, c.material, c.leg);
+    b.CylinderBox(c.from_base, c.to_base, c.radius_m, o.impostor_margin_per_m, c.material, c.leg);
     result.cylinders.push_back(imp);
   }
   return result;

@@ -68,6 +68,10 @@ struct MeshOptions {
   int sphere_segments = 32;
   int plate_segments = 256;
   double floor_half_size_m = 4.0;
+  // Impostor boxes grow by this many metres per metre of camera depth beyond
+  // the radius (the renderer asks for 1.5 px, so that exact coverage reaches
+  // every pixel the silhouette touches).
+  double impostor_margin_per_m = 0.0;
 };
 
 // The platform at T_base_effector seen from T_camera_base.

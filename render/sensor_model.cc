@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
 #include <opencv2/imgproc.hpp>
 
@@ -21,6 +23,43 @@ double Uniform01(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 
 double NormalFromBits(std::uint64_t a, std::uint64_t b) {
   const double u1 = 1.0 - Uniform01(a), u2 = Uniform01(b);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+// The fixed patterns' unit normals (PRNU, DSNU) depend on the seed and the
+// pixel only: drawn once per (seed, size) and kept for the next frames.
+struct FixedPattern {
+  std::uint64_t seed = 0;
+  int width = 0, height = 0;
+  std::vector<double> prnu, dsnu;  // unit normals
+};
+
+std::shared_ptr<const FixedPattern> GetFixedPattern(std::uint64_t seed, int width, int height, int threads) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const FixedPattern>> cache;  // the most recent few
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& p : cache)
+      if (p->seed == seed && p->width == width && p->height == height) return p;
+  }
+  auto p = std::make_shared<FixedPattern>();
+  p->seed = seed;
+  p->width = width;
+  p->height = height;
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  p->prnu.resize(pixels);
+  p->dsnu.resize(pixels);
+  const int n = std::clamp(threads, 1, 64);
+  ParallelForOrdered(static_cast<size_t>(n), n, [&](size_t t) {
+    for (size_t i = pixels * t / static_cast<size_t>(n); i < pixels * (t + 1) / static_cast<size_t>(n); ++i) {
+      const std::uint64_t pixel = i;
+      p->prnu[i] = NormalFromBits(CounterHash(seed, kPrnuStream, 2 * pixel), CounterHash(seed, kPrnuStream, 2 * pixel + 1));
+      p->dsnu[i] = NormalFromBits(CounterHash(seed, kDsnuStream, 2 * pixel), CounterHash(seed, kDsnuStream, 2 * pixel + 1));
+    }
+  });
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.insert(cache.begin(), p);
+  if (cache.size() > 4) cache.pop_back();
+  return p;
 }
 
 }  // namespace
@@ -87,6 +126,7 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
   const double y_max = std::pow(2.0, o.bits) - 1.0;
   const double out_scale = (std::pow(2.0, out.bits) - 1.0) / y_max;
   const double cx = 0.5 * (width - 1), cy = 0.5 * (height - 1), r2_corner = cx * cx + cy * cy;
+  const std::shared_ptr<const FixedPattern> pattern = o.noise ? GetFixedPattern(seed, width, height, threads) : nullptr;
   auto rows = [&](int r_begin, int r_end) {
     for (int r = r_begin; r < r_end; ++r) {
       const float* src = blurred.ptr<float>(r);
@@ -94,12 +134,8 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
         const std::uint64_t pixel = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(width) + static_cast<std::uint64_t>(c);
         const double r2 = ((c - cx) * (c - cx) + (r - cy) * (r - cy)) / r2_corner;
         const double mu_p = o.exposure_photons * (1.0 - o.vignetting * r2) * static_cast<double>(std::max(0.0f, src[c]));
-        const double prnu = o.noise ? o.prnu * NormalFromBits(CounterHash(seed, kPrnuStream, 2 * pixel),
-                                                              CounterHash(seed, kPrnuStream, 2 * pixel + 1))
-                                    : 0.0;
-        const double dsnu = o.noise ? o.dsnu_e * NormalFromBits(CounterHash(seed, kDsnuStream, 2 * pixel),
-                                                                CounterHash(seed, kDsnuStream, 2 * pixel + 1))
-                                    : 0.0;
+        const double prnu = o.noise ? o.prnu * pattern->prnu[pixel] : 0.0;
+        const double dsnu = o.noise ? o.dsnu_e * pattern->dsnu[pixel] : 0.0;
         const double mu_e = o.quantum_efficiency * mu_p * (1.0 + prnu);
         double sum = 0.0;
         for (int x = 0; x < o.exposures_averaged; ++x) {

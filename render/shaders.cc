@@ -41,6 +41,8 @@ uniform int u_light_type[4];       // 0 point, 1 area
 uniform vec3 u_light_pos[4];       // camera frame (this pass's sample on an area light)
 uniform vec3 u_light_normal[4];    // camera frame, area lights
 uniform vec3 u_light_power[4];     // colour x intensity (x area for area lights)
+uniform float u_light_radius[4];   // area lights: radius of the disc of the same area (m), 0 for points
+uniform int u_prefilter;           // 1: textures averaged over the pixel's footprint (one pass), 0: point-sampled
 uniform mat4 u_light_vp[4];        // base frame -> light clip
 uniform sampler2DShadow u_shadow[4];
 uniform vec3 u_env_radiance;
@@ -68,18 +70,39 @@ float Shadow(int i, vec3 p_base) {
   return texture(u_shadow[i], vec3(uvz.xy, uvz.z - 0.0005));  // 2x2 percentage-closer filter
 }
 
-vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg) {
+// `footprint` is the pixel's extent in texture units: x in streaks of the
+// brushed texture, y and z in checker squares along base x and y (textures
+// are averaged over it, so that one sample per pixel does not alias them).
+vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg, vec3 footprint) {
   vec3 albedo = u_base_color[material];
   float metallic = u_metallic[material];
   float rough = u_roughness[material];
   int tex = u_texture[material];
-  if (tex == 1) {         // brushed: fine streaks along the part's axis
-    float s = Hash01(ivec2(int(floor(tex_coord.y * 900.0)), leg)) - 0.5;
+  if (tex == 1) {         // brushed: fine streaks along the part's axis, averaged over the pixel's footprint
+    float y = tex_coord.y * 900.0;
+    float w = u_prefilter != 0 ? clamp(footprint.x, 0.0, 1e3) : 0.0;
+    float s = 0.0;
+    if (w <= 1.0) {
+      s = Hash01(ivec2(int(floor(y)), leg)) - 0.5;
+    } else {  // the mean of the streaks under the footprint (16 of them at most, then a scaled draw)
+      int n = int(min(ceil(w), 16.0));
+      for (int k = 0; k < n; ++k) s += Hash01(ivec2(int(floor(y - 0.5 * w + (float(k) + 0.5) * w / float(n))), leg)) - 0.5;
+      s /= float(n);
+      if (w > 16.0) s *= sqrt(16.0 / w);
+    }
     albedo *= 1.0 + 0.06 * s;
     rough = clamp(rough + 0.08 * s, 0.02, 1.0);
   } else if (tex == 2) {  // checker: 50 mm squares
-    ivec2 c = ivec2(floor(p_base.xy / 0.05));
-    albedo *= ((c.x + c.y) & 1) == 0 ? 1.15 : 0.85;
+    if (u_prefilter == 0) {
+      ivec2 c = ivec2(floor(p_base.xy / 0.05));
+      albedo *= ((c.x + c.y) & 1) == 0 ? 1.15 : 0.85;
+    } else {  // box-filtered over the footprint: the square wave (+1 on even squares) integrates to a
+              // triangle wave T, and its mean over the footprint is a difference of T
+      vec2 c = p_base.xy / 0.05;
+      vec2 w = clamp(footprint.yz, vec2(1e-4), vec2(1e3));
+      vec2 sq = 2.0 * (abs(fract((c - 0.5 * w) * 0.5) - 0.5) - abs(fract((c + 0.5 * w) * 0.5) - 0.5)) / w;
+      albedo *= 1.0 + 0.15 * clamp(sq.x * sq.y, -1.0, 1.0);
+    }
   } else if (tex == 3) {  // noise: speckled paint
     albedo *= 0.9 + 0.2 * ValueNoise(p_base.xy * 400.0);
   }
@@ -103,8 +126,12 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     if (u_light_type[i] == 1) power *= max(dot(u_light_normal[i], -L), 0.0);
     vec3 H = normalize(L + V);
     float nh = max(dot(N, H), 0.0);
-    float den = nh * nh * (a2 - 1.0) + 1.0;
-    float D = a2 / (PI * den * den);
+    // An area light is shaded from its centre, its specular lobe widened by its
+    // angular radius (Karis 2013: alpha' = alpha + r / 2d); D stays normalised.
+    float al = min(a + u_light_radius[i] / (2.0 * sqrt(d2)), 1.0);
+    float al2 = al * al;
+    float den = nh * nh * (al2 - 1.0) + 1.0;
+    float D = al2 / (PI * den * den);
     float G = (nv / (nv * (1.0 - k) + k)) * (nl / (nl * (1.0 - k) + k));
     float f1 = 1.0 - max(dot(V, H), 0.0);
     float f2 = f1 * f1;
@@ -120,11 +147,15 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
   return color;
 }
 
-void Emit(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg) {
+float Luminance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg, vec3 footprint) {
+  return dot(Radiance(p_camera, n_camera, p_base, tex_coord, material, leg, footprint), vec3(0.2126, 0.7152, 0.0722));
+}
+
+void Emit(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg, vec3 footprint) {
 #if SGCAL_MODE == 0
   o_out = vec4(u_flat_value[material]);
 #elif SGCAL_MODE == 1
-  o_out = vec4(dot(Radiance(p_camera, n_camera, p_base, tex_coord, material, leg), vec3(0.2126, 0.7152, 0.0722)));
+  o_out = vec4(Luminance(p_camera, n_camera, p_base, tex_coord, material, leg, footprint));
 #else
   o_out = vec4(p_camera.z, float(leg), float(material), 1.0);
 #endif
@@ -138,7 +169,10 @@ in vec3 v_p_base;
 in vec2 v_tex;
 flat in int v_material;
 flat in int v_leg;
-void main() { Emit(v_p_camera, v_n_camera, v_p_base, v_tex, v_material, v_leg); }
+void main() {
+  vec3 footprint = vec3(fwidth(v_tex.y * 900.0), fwidth(v_p_base.xy / 0.05));
+  Emit(v_p_camera, v_n_camera, v_p_base, v_tex, v_material, v_leg, footprint);
+}
 )";
 
 // Ray casting of a finite cylinder (start A, unit axis u, length L, radius R)
@@ -150,6 +184,19 @@ void main() { Emit(v_p_camera, v_n_camera, v_p_base, v_tex, v_material, v_leg); 
 // b = d.w - (d.u)(w.u), c = |w|^2 - (w.u)^2 - R^2; its discriminant equals
 // a (R^2 - dist^2), dist the distance between the ray and the axis, which is
 // computed directly (w . (d x u) / |d x u|) for a well-conditioned silhouette.
+//
+// Exact coverage (u_analytic = 1, one pass at the pixel centres, modes 0 and
+// 1): the silhouette is the strip between two image lines (u_line1, u_line2:
+// a u + b v + c with a^2 + b^2 = 1, positive inside); the fraction of the
+// pixel's unit square inside a line at signed distance d is, with
+// A = max(|a|, |b|), B = min(|a|, |b|), e = (A + B) / 2, m = (A - B) / 2,
+//   0 (d <= -e), (d + e)^2 / 2AB (d < -m), 1/2 + d / A (|d| <= m),
+//   1 - (e - d)^2 / 2AB (d < e), 1 (d >= e),
+// and the strip covers c1 + c2 - 1 of it (exact while the strip is wider than
+// the pixel's diagonal). Within 2.5 px of an outline the pixel's value is the
+// mean shading over its covered part, by quadrature across the outline (six
+// rays, in the angle around the axis; see main); the part is blended over what lies
+// behind it with alpha = coverage (the renderer draws the cylinders far to near).
 const char* const kCylinderFragment = R"(
 flat in int v_material;
 flat in int v_leg;
@@ -161,18 +208,24 @@ uniform vec4 u_intrinsics;
 uniform float u_image_height;
 uniform mat4 u_projection;
 uniform vec3 u_t_base_camera;
-void main() {
-  vec2 window = floor(gl_FragCoord.xy) + gl_SamplePosition;
-  float ui = window.x - 0.5;
-  float vi = u_image_height - window.y - 0.5;
-  vec3 d = normalize(vec3((ui - u_intrinsics.z) / u_intrinsics.x, (vi - u_intrinsics.w) / u_intrinsics.y, 1.0));
+uniform int u_analytic;
+uniform vec3 u_line1;
+uniform vec3 u_line2;
+
+vec3 Ray(vec2 p) {
+  return normalize(vec3((p.x - u_intrinsics.z) / u_intrinsics.x, (p.y - u_intrinsics.w) / u_intrinsics.y, 1.0));
+}
+
+// The nearest hit of the ray t d with the finite cylinder (side or caps):
+// returns t (1e30: none), the normal n and the axial position s.
+float Cast(vec3 d, out vec3 n, out float s_hit) {
   vec3 A = u_cyl_start, u = u_cyl_axis;
   float R = u_cyl_radius, L = u_cyl_length;
   vec3 w = -A;
   float du = dot(d, u), wu = dot(w, u);
   float t = 1e30;
-  vec3 n = vec3(0.0);
-  float s_hit = 0.0;
+  n = vec3(0.0);
+  s_hit = 0.0;
   vec3 dxu = cross(d, u);
   float a = dot(dxu, dxu);
   if (a > 1e-12) {
@@ -191,15 +244,134 @@ void main() {
     vec3 q = tc * d - A - sc * u;
     if (tc > 0.0 && tc < t && dot(q, q) <= R * R) { t = tc; s_hit = sc; n = (e == 0) ? -u : u; }
   }
-  if (t >= 1e30) discard;
-  vec3 P = t * d;
-  vec4 clip = u_projection * vec4(P, 1.0);
-  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  return t;
+}
+
+vec2 TexCoord(vec3 P, float s_hit) {
+  vec3 u = u_cyl_axis;
   vec3 e1 = abs(u.x) < 0.9 ? normalize(cross(u, vec3(1.0, 0.0, 0.0))) : normalize(cross(u, vec3(0.0, 1.0, 0.0)));
   vec3 e2 = cross(u, e1);
-  vec3 radial = P - A - s_hit * u;
-  vec2 tex_coord = vec2(s_hit, atan(dot(radial, e2), dot(radial, e1)));
-  Emit(P, n, u_R_base_camera * P + u_t_base_camera, tex_coord, v_material, v_leg);
+  vec3 radial = P - u_cyl_start - s_hit * u;
+  return vec2(s_hit, atan(dot(radial, e2), dot(radial, e1)));
+}
+
+// The texture footprint of one pixel at surface point P with normal n (see Radiance).
+vec3 Footprint(vec3 P, vec3 n) {
+  float cosine = max(abs(dot(n, normalize(-P))), 1e-3);
+  float m_per_px = P.z / u_intrinsics.x;
+  return vec3(900.0 * m_per_px / (u_cyl_radius * cosine), vec2(m_per_px / (0.05 * max(cosine, 0.05))));
+}
+
+float EdgeCoverage(float d, vec3 l) {
+  float A = max(abs(l.x), abs(l.y)), B = min(abs(l.x), abs(l.y));
+  float e = 0.5 * (A + B), m = 0.5 * (A - B);
+  if (d >= e) return 1.0;
+  if (d <= -e) return 0.0;
+  if (d < -m) return (d + e) * (d + e) / (2.0 * A * B);
+  if (d > m) return 1.0 - (e - d) * (e - d) / (2.0 * A * B);
+  return 0.5 + d / A;
+}
+
+// The chord of the pixel's unit square at signed distance d from its centre along l's normal.
+float Chord(float d, vec3 l) {
+  float A = max(abs(l.x), abs(l.y)), B = min(abs(l.x), abs(l.y));
+  float e = 0.5 * (A + B), m = 0.5 * (A - B);
+  if (abs(d) >= e) return 0.0;
+  if (abs(d) <= m) return 1.0 / A;
+  return (e - abs(d)) / (A * B);
+}
+
+void main() {
+  vec2 window = floor(gl_FragCoord.xy) + gl_SamplePosition;
+  vec2 p = vec2(window.x - 0.5, u_image_height - window.y - 0.5);
+  vec3 n;
+  float s_hit;
+  float t = Cast(Ray(p), n, s_hit);
+  vec3 P = t * Ray(p);
+#if SGCAL_MODE != 2
+  if (u_analytic != 0) {
+    float d1 = dot(u_line1.xy, p) + u_line1.z, d2 = dot(u_line2.xy, p) + u_line2.z;
+    float coverage = clamp(EdgeCoverage(d1, u_line1) + EdgeCoverage(d2, u_line2) - 1.0, 0.0, 1.0);
+    if (coverage <= 0.0) discard;
+    vec3 l = d1 < d2 ? u_line1 : u_line2;
+    float dl = min(d1, d2);
+    float value = 0.0;
+    if (dl < 2.5) {
+      // Near an outline the shading changes fast across it (the normal turns as sqrt of the distance
+      // to the silhouette): its mean over the covered part of the pixel, by midpoint quadrature in the
+      // angle psi around the axis, with the distance inside delta = r_px (1 - cos psi), six rays
+      // weighted by the square's chord at delta and d delta / d psi.
+      float e = 0.5 * (abs(l.x) + abs(l.y)), sum = 0.0, weight = 0.0;
+      vec3 Pr = t < 1e30 ? P : u_cyl_start + 0.5 * u_cyl_length * u_cyl_axis;
+      float r_px = max(u_cyl_radius * u_intrinsics.x / max(Pr.z, 1e-6), 1.0);
+      float lo = max(dl - e, 0.0), hi = min(dl + e, 2.0 * r_px);
+      float psi_lo = acos(clamp(1.0 - lo / r_px, -1.0, 1.0)), psi_hi = acos(clamp(1.0 - hi / r_px, -1.0, 1.0));
+      for (int k = 0; k < 6; ++k) {
+        if (hi <= lo) break;
+        float psi = psi_lo + (float(k) + 0.5) / 6.0 * (psi_hi - psi_lo);
+        float tau = r_px * (1.0 - cos(psi)) - dl;
+        vec3 dk = Ray(p + tau * l.xy);
+        vec3 nk;
+        float sk;
+        float tk = Cast(dk, nk, sk);
+        if (tk >= 1e30) continue;
+        vec3 Pk = tk * dk;
+        float wk = Chord(tau, l) * r_px * sin(psi);
+#if SGCAL_MODE == 0
+        sum += wk * u_flat_value[v_material];
+#else
+        sum += wk * Luminance(Pk, nk, u_R_base_camera * Pk + u_t_base_camera, TexCoord(Pk, sk), v_material, v_leg,
+                              Footprint(Pk, nk));
+#endif
+        weight += wk;
+        if (t >= 1e30) { t = tk; P = Pk; }
+      }
+      if (weight <= 0.0) {
+        // A sliver thinner than the quadrature's spacing: shade the middle of the covered sliver,
+        // coverage / 2 px inside the silhouette, where cos(normal, view) ~ sqrt(coverage / r_px).
+        vec3 d = Ray(p), A = u_cyl_start, u = u_cyl_axis;
+        float du = dot(d, u), a = 1.0 - du * du;
+        if (a < 1e-12) discard;
+        float tc = (dot(d, A) - du * dot(u, A)) / a, sc = tc * du - dot(u, A);
+        if (sc < 0.0 || sc > u_cyl_length) discard;
+        vec3 toward = -(A + sc * u);
+        toward = normalize(toward - dot(toward, u) * u);
+        vec3 radial = tc * d - A - sc * u;
+        vec3 side = radial - dot(radial, toward) * toward;
+        if (dot(side, side) <= 0.0) discard;
+        side = normalize(side);
+        float r_px = u_cyl_radius * u_intrinsics.x / max((A + sc * u).z, 1e-6);
+        float c = clamp(sqrt(coverage / max(r_px, 1.0)), 0.02, 1.0);
+        vec3 ng = sqrt(1.0 - c * c) * side + c * toward;
+        P = A + sc * u + u_cyl_radius * ng;
+#if SGCAL_MODE == 0
+        value = u_flat_value[v_material];
+#else
+        value = Luminance(P, ng, u_R_base_camera * P + u_t_base_camera, TexCoord(P, sc), v_material, v_leg,
+                          Footprint(P, ng));
+#endif
+      } else {
+        value = sum / weight;
+      }
+    } else {
+      if (t >= 1e30) discard;
+#if SGCAL_MODE == 0
+      value = u_flat_value[v_material];
+#else
+      value = Luminance(P, n, u_R_base_camera * P + u_t_base_camera, TexCoord(P, s_hit), v_material, v_leg,
+                        Footprint(P, n));
+#endif
+    }
+    vec4 clip = u_projection * vec4(P, 1.0);
+    gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+    o_out = vec4(vec3(value), coverage);  // blended over what lies behind (the renderer draws far to near)
+    return;
+  }
+#endif
+  if (t >= 1e30) discard;
+  vec4 clip = u_projection * vec4(P, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+  Emit(P, n, u_R_base_camera * P + u_t_base_camera, TexCoord(P, s_hit), v_material, v_leg, Footprint(P, n));
 }
 )";
 

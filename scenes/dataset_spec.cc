@@ -131,7 +131,7 @@ std::vector<Key> Keys(DatasetSpec& s) {
       {"sensor", "bits", "bit depths, one drawn uniformly (8, 10, 12, 16)", 8, 16, {}, &s.bits},
       {"render", "shading", "photoreal or flat (constant values, no sensor)", 0, 0, {"photoreal", "flat"},
        &s.shading},
-      {"render", "samples_per_pixel", "antialiasing samples per pixel", 1, 4096, {}, &s.samples_per_pixel},
+      {"render", "samples_per_pixel", "samples per pixel (1: one pass, exact coverage of the legs' silhouettes; N > 1: N supersampling passes)", 1, 4096, {}, &s.samples_per_pixel},
       {"split", "train", "fraction of frames in the training split", 0, 1, {}, &s.train_fraction},
       {"split", "val", "fraction in the validation split", 0, 1, {}, &s.val_fraction},
       {"split", "test", "fraction in the test split (train + val + test = 1)", 0, 1, {}, &s.test_fraction},

@@ -70,7 +70,7 @@ struct DatasetSpec {
   std::vector<int> bits{8};  // drawn uniformly; the gain keeps full scale at the full well
   // render
   std::string shading = "photoreal";  // photoreal | flat
-  int samples_per_pixel = 16;
+  int samples_per_pixel = 1;
   // split
   double train_fraction = 0.8, val_fraction = 0.1, test_fraction = 0.1;
 

@@ -98,16 +98,17 @@ LineStats MeasureOutline(const RenderedImage& img, const LegTruth& leg, int i) {
   return s;
 }
 
+// At the renderer's default settings (one pass, exact coverage of the legs'
+// silhouettes), over every pose of the default scene's plan and every placement.
+// Supersampled instead (16 point samples per pixel, the former default):
+// worst line 0.019 px mean, 0.047 px RMS; 64: 0.0022, 0.019; 256: 0.001, 0.008.
 TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
   const Scene scene = DefaultScene();
   RenderOptions o;
   o.shading = Shading::kFlat;
-  o.samples_per_pixel = 64;  // 16: worst line 0.019 px mean, 0.047 px RMS; 256: 0.001, 0.008 (sampling-limited)
   o.masks = true;
   Renderer renderer(o);
-  PosePlan plan = scene.pose_plan;
-  plan.count = 4;
-  std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, 11);
+  std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 11);
   poses.push_back(scene.platform.T_base_effector_home());
   int lines = 0, rows = 0;
   double worst_mean = 0.0, worst_rms = 0.0, sum_mean = 0.0;
@@ -132,7 +133,7 @@ TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
       }
     }
   }
-  std::printf("[ figures  ] flat, %d samples/px: %d outline lines, %d rows; mean offset %.2e px (worst line %.2e px), "
+  std::printf("[ figures  ] flat, %d sample(s)/px: %d outline lines, %d rows; mean offset %.2e px (worst line %.2e px), "
               "worst line RMS %.2e px\n",
               o.samples_per_pixel, lines, rows, sum_mean / std::max(lines, 1), worst_mean, worst_rms);
   EXPECT_GE(lines, 40);
