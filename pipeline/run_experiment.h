@@ -37,7 +37,7 @@ struct RunExperimentOptions {
   AxisPoint axis_point = AxisPoint::kLs;
   Shading shading = Shading::kPhotoreal;
   int shots = 3;
-  int samples_per_pixel = 1;
+  int samples_per_pixel = 12;
   int threads = 2;
   int accuracy_poses = 10;
   double perturbation_m = 2e-3;

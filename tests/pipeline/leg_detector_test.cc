@@ -26,11 +26,11 @@ struct Stats {
   double offset2 = 0, angle2 = 0, worst_offset = 0, axis_angle2 = 0, m_svd2 = 0;
 };
 
+// At the renderer's default settings (one pass, exact coverage of the legs' silhouettes).
 TEST(LegDetectorTest, FlatRendersGiveTheAnalyticOutlines) {
   const Scene scene = DefaultScene();
   RenderOptions ro;
   ro.shading = Shading::kFlat;
-  ro.samples_per_pixel = 64;
   Renderer renderer(ro);
   PosePlan plan = scene.pose_plan;
   plan.count = 3;

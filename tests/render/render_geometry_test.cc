@@ -13,6 +13,7 @@
 #include "render/ground_truth.h"
 #include "render/renderer.h"
 #include "scenes/kinematics.h"
+#include "scenes/random_scene.h"
 #include "tests/test_util.h"
 
 namespace sgcal {
@@ -98,20 +99,14 @@ LineStats MeasureOutline(const RenderedImage& img, const LegTruth& leg, int i) {
   return s;
 }
 
-// At the renderer's default settings (one pass, exact coverage of the legs'
-// silhouettes), over every pose of the default scene's plan and every placement.
-// Supersampled instead (16 point samples per pixel, the former default):
-// worst line 0.019 px mean, 0.047 px RMS; 64: 0.0022, 0.019; 256: 0.001, 0.008.
-TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
-  const Scene scene = DefaultScene();
-  RenderOptions o;
-  o.shading = Shading::kFlat;
-  o.masks = true;
-  Renderer renderer(o);
-  std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 11);
-  poses.push_back(scene.platform.T_base_effector_home());
+struct GeometryFigures {
   int lines = 0, rows = 0;
   double worst_mean = 0.0, worst_rms = 0.0, sum_mean = 0.0;
+};
+
+// Every observed leg's outlines in every camera at every pose, at the renderer's default settings.
+GeometryFigures MeasureScene(Renderer& renderer, const Scene& scene, const std::vector<Iso3>& poses) {
+  GeometryFigures g;
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
     for (size_t k = 0; k < poses.size(); ++k) {
@@ -124,21 +119,64 @@ TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
         for (int i = 0; i < 2; ++i) {
           const LineStats s = MeasureOutline(img, t, i);
           if (s.rows < 40) continue;  // mostly against other parts in this view
-          ++lines;
-          rows += s.rows;
-          sum_mean += s.mean_px;
-          worst_mean = std::max(worst_mean, std::abs(s.mean_px));
-          worst_rms = std::max(worst_rms, s.rms_px);
+          ++g.lines;
+          g.rows += s.rows;
+          g.sum_mean += s.mean_px;
+          g.worst_mean = std::max(g.worst_mean, std::abs(s.mean_px));
+          g.worst_rms = std::max(g.worst_rms, s.rms_px);
         }
       }
     }
   }
-  std::printf("[ figures  ] flat, %d sample(s)/px: %d outline lines, %d rows; mean offset %.2e px (worst line %.2e px), "
-              "worst line RMS %.2e px\n",
-              o.samples_per_pixel, lines, rows, sum_mean / std::max(lines, 1), worst_mean, worst_rms);
-  EXPECT_GE(lines, 40);
-  EXPECT_LE(worst_mean, 0.005);
-  EXPECT_LE(worst_rms, 0.02);
+  return g;
+}
+
+RenderOptions DefaultFlat() {
+  RenderOptions o;  // the defaults: one pass, exact coverage of the legs' silhouettes
+  o.shading = Shading::kFlat;
+  o.masks = true;
+  return o;
+}
+
+// At the renderer's default settings (one pass, exact coverage of the legs'
+// silhouettes), over every pose of the default scene's plan and every placement.
+// Supersampled instead (16 point samples per pixel, the former default):
+// worst line 0.019 px mean, 0.047 px RMS; 64: 0.0022, 0.019; 256: 0.001, 0.008.
+TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLines) {
+  const Scene scene = DefaultScene();
+  Renderer renderer(DefaultFlat());
+  std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 11);
+  poses.push_back(scene.platform.T_base_effector_home());
+  const GeometryFigures g = MeasureScene(renderer, scene, poses);
+  std::printf("[ figures  ] flat, default settings (%d sample/px): %d outline lines, %d rows; mean offset %.2e px "
+              "(worst line %.2e px), worst line RMS %.2e px\n",
+              renderer.options().samples_per_pixel, g.lines, g.rows, g.sum_mean / std::max(g.lines, 1), g.worst_mean,
+              g.worst_rms);
+  EXPECT_GE(g.lines, 40);
+  EXPECT_LE(g.worst_mean, 0.005);
+  EXPECT_LE(g.worst_rms, 0.02);
+}
+
+// The same bounds on seeded random platforms (0.1-1.5 m, 3-6 cameras, 4-16 mm
+// lenses; distortion set to zero: the flat render is the pinhole image).
+TEST(RenderGeometryTest, FlatSilhouettesLieOnTheAnalyticLinesOnRandomScenes) {
+  Renderer renderer(DefaultFlat());
+  GeometryFigures all;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Scene scene = RandomScene(seed);
+    for (Camera& cam : scene.cameras) cam.intrinsics.distortion = {0, 0, 0, 0, 0};
+    PosePlan plan = scene.pose_plan;
+    plan.count = 2;
+    const GeometryFigures g = MeasureScene(renderer, scene, ResolvePosePlan(scene.platform, plan, seed));
+    std::printf("[ figures  ] random scene %d: %d lines, worst line mean %.2e px, worst line RMS %.2e px\n",
+                static_cast<int>(seed), g.lines, g.worst_mean, g.worst_rms);
+    all.lines += g.lines;
+    all.worst_mean = std::max(all.worst_mean, g.worst_mean);
+    all.worst_rms = std::max(all.worst_rms, g.worst_rms);
+  }
+  EXPECT_GE(all.lines, 40);
+  EXPECT_LE(all.worst_mean, 0.005);
+  EXPECT_LE(all.worst_rms, 0.02);
 }
 
 }  // namespace
