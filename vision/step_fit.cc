@@ -4,6 +4,8 @@
 
 #include <ceres/ceres.h>
 
+#include "scenes/errors.h"
+
 namespace sgcal {
 namespace {
 
@@ -16,36 +18,48 @@ double Bilinear(const cv::Mat& img, double u, double v) {
   return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
 }
 
-// One profile: residuals of all its samples. Parameters: line (delta, phi), blur s, profile (m, a, c+, c-).
-struct ProfileCost {
-  ProfileCost(std::vector<double> d, std::vector<double> I, double tau) : d_(std::move(d)), I_(std::move(I)), tau_(tau) {}
-  template <typename T>
-  bool operator()(const T* line, const T* blur, const T* profile, T* residuals) const {
-    const T e = line[0] + T(tau_) * ceres::tan(line[1]);
-    const T s = ceres::abs(blur[0]) + T(1e-3);
-    for (size_t j = 0; j < d_.size(); ++j) {
-      const T x = T(d_[j]) - e;
-      // Blurred one-sided ramps R(+-x) = +-x Phi(+-x/s) + s phi(x/s): the shading slope may differ on the
-      // two sides of the outline (R(x) - R(-x) = x is the plain linear slope).
-      const T z = x / s;
-      const T Phi = T(0.5) * (T(1.0) + ceres::erf(z / T(M_SQRT2)));
-      const T phi = T(0.3989422804014327) * ceres::exp(T(-0.5) * z * z);
-      const T ramp_pos = x * Phi + s * phi, ramp_neg = -x * (T(1.0) - Phi) + s * phi;
-      residuals[j] = profile[0] + profile[1] * ceres::erf(x / (T(M_SQRT2) * s)) + profile[2] * ramp_pos +
-                     profile[3] * ramp_neg - T(I_[j]);
-    }
-    return true;
-  }
-  static ceres::CostFunction* Create(std::vector<double> d, std::vector<double> I, double tau) {
-    const int n = static_cast<int>(d.size());
-    return new ceres::AutoDiffCostFunction<ProfileCost, ceres::DYNAMIC, 2, 1, 4>(
-        new ProfileCost(std::move(d), std::move(I), tau), n);
-  }
-  std::vector<double> d_, I_;
-  double tau_;
-};
-
 }  // namespace
+
+ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px)
+    : d_(std::move(offsets_px)), I_(std::move(intensities)), tau_(tau_px) {
+  SGCAL_CHECK(d_.size() == I_.size() && !d_.empty(), "profile: offsets and intensities differ in size");
+  set_num_residuals(static_cast<int>(d_.size()));
+  mutable_parameter_block_sizes()->assign({2, 1, 4});
+}
+
+bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const double* line = parameters[0];
+  const double* blur = parameters[1];
+  const double* p = parameters[2];
+  const double tan_phi = std::tan(line[1]);
+  const double e = line[0] + tau_ * tan_phi;
+  const double s = std::abs(blur[0]) + 1e-3;
+  const double ds_db = blur[0] < 0.0 ? -1.0 : 1.0;
+  for (size_t j = 0; j < d_.size(); ++j) {
+    const double x = d_[j] - e, z = x / s;
+    const double step = std::erf(z / M_SQRT2);  // the blurred step; Phi = (1 + step) / 2
+    const double Phi = 0.5 * (1.0 + step);
+    const double phi = 0.3989422804014327 * std::exp(-0.5 * z * z);
+    const double ramp_pos = x * Phi + s * phi, ramp_neg = -x * (1.0 - Phi) + s * phi;
+    residuals[j] = p[0] + p[1] * step + p[2] * ramp_pos + p[3] * ramp_neg - I_[j];
+    if (!jacobians) continue;
+    // d step/dx = 2 phi / s, d step/ds = -2 phi z / s; d R+/dx = Phi, d R-/dx = Phi - 1, d R+-/ds = phi.
+    const double dr_dx = p[1] * 2.0 * phi / s + p[2] * Phi + p[3] * (Phi - 1.0);
+    const double dr_ds = -p[1] * 2.0 * phi * z / s + (p[2] + p[3]) * phi;
+    if (jacobians[0]) {
+      jacobians[0][2 * j] = -dr_dx;
+      jacobians[0][2 * j + 1] = -dr_dx * tau_ * (1.0 + tan_phi * tan_phi);
+    }
+    if (jacobians[1]) jacobians[1][j] = dr_ds * ds_db;
+    if (jacobians[2]) {
+      jacobians[2][4 * j] = 1.0;
+      jacobians[2][4 * j + 1] = step;
+      jacobians[2][4 * j + 2] = ramp_pos;
+      jacobians[2][4 * j + 3] = ramp_neg;
+    }
+  }
+  return true;
+}
 
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& o,
@@ -85,7 +99,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     const auto& I = samples[k];
     const double lo = I.front(), hi = I.back();
     profiles[k] = {0.5 * (lo + hi), 0.5 * (hi - lo), 0.0, 0.0};
-    problem.AddResidualBlock(ProfileCost::Create(offsets, I, taus[k]), new ceres::HuberLoss(o.huber_scale), line, blur,
+    problem.AddResidualBlock(new ProfileCost(offsets, I, taus[k]), new ceres::HuberLoss(o.huber_scale), line, blur,
                              profiles[k].data());
   }
   ceres::Solver::Options so;

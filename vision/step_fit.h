@@ -6,15 +6,19 @@
 // sampled (bilinear) at offsets d_j in [-half_width, half_width] along n0, at
 // positions tau_k along t0. The line is (offset delta, angle phi) relative to
 // the initial one: the edge crosses profile k at e_k = delta + tau_k tan(phi).
-// Each profile has its own level m_k, contrast a_k and shading slope c_k; the
-// blur s (Gaussian sigma, px) is common:
-//   I_kj = m_k + a_k erf((d_j - e_k) / (sqrt(2) s)) + c_k (d_j - e_k)
-// Solved with Ceres (automatic derivatives, Huber loss on intensities).
+// Each profile has its own level m_k, contrast a_k and shading slopes c+_k,
+// c-_k on the two sides; the blur s (Gaussian sigma, px) is common. With
+// x = d_j - e_k, z = x / s, Phi and phi the standard normal CDF and density,
+//   I_kj = m_k + a_k erf(z / sqrt 2) + c+_k R(x) + c-_k R(-x)  (with R(-x) written -x (1 - Phi) + s phi),
+//   R(x) = x Phi(z) + s phi(z)   (a ramp blurred by the same Gaussian).
+// Solved with Ceres (analytic derivatives, checked by ceres::GradientChecker;
+// Huber loss on intensities).
 #pragma once
 
 #include <functional>
 #include <optional>
 
+#include <ceres/cost_function.h>
 #include <opencv2/core.hpp>
 
 #include "vision/line_fit.h"
@@ -34,6 +38,19 @@ struct StepFit {
   double blur_px = 0.0;
   double rms_grey = 0.0;
   int profiles = 0;
+};
+
+// One profile's residuals I_kj(model) - I_kj(image) over its samples j, with
+// their analytic derivatives. Parameter blocks: line (delta, phi), blur (b,
+// s = |b| + 0.001), profile (m, a, c+, c-).
+class ProfileCost : public ceres::CostFunction {
+ public:
+  ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  std::vector<double> d_, I_;
+  double tau_;
 };
 
 // `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;
