@@ -8,9 +8,16 @@
 // so GL's pixel centres (i + 0.5 in window coordinates) are sgcal's integer
 // pixels, and rows are flipped on read-back to put v down.
 //
-// Antialiasing is supersampling by accumulation: each of P passes shifts the
+// Antialiasing, N = samples_per_pixel = 1 (the default): one pass, in which
+// each leg cylinder gets the exact area of every pixel inside its silhouette
+// (the strip between its two outline lines, closed form in shaders.cc) and is
+// blended over what lies behind it, cylinders drawn far to near; the shading
+// near an outline is averaged over the covered part by quadrature. Meshed
+// parts are point-sampled at the pixel centres.
+//
+// N > 1: supersampling by accumulation: each of P passes shifts the
 // principal point by a sub-pixel offset, renders, and the passes are averaged
-// in 32-bit float. By default (M = 1) there are P = N passes, point-sampled at
+// in 32-bit float. With M = 1 there are P = N passes, point-sampled at
 // a Hammersley set (x and y projections both stratified in N strata). With
 // msaa_samples M = 4 each pass also uses 4-sample MSAA (the analytic
 // cylinders are ray-cast per sample) and P = N / 4: about 1.5x faster in
