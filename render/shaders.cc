@@ -281,6 +281,15 @@ float Chord(float d, vec3 l) {
   return (e - abs(d)) / (A * B);
 }
 
+// The value of the cylinder's point P (normal n, axial position s) in modes 0 and 1.
+float ShadePoint(vec3 P, vec3 n, float s) {
+#if SGCAL_MODE == 0
+  return u_flat_value[v_material];
+#else
+  return Luminance(P, n, u_R_base_camera * P + u_t_base_camera, TexCoord(P, s), v_material, v_leg, Footprint(P, n));
+#endif
+}
+
 void main() {
   vec2 window = floor(gl_FragCoord.xy) + gl_SamplePosition;
   vec2 p = vec2(window.x - 0.5, u_image_height - window.y - 0.5);
@@ -317,12 +326,7 @@ void main() {
         if (tk >= 1e30) continue;
         vec3 Pk = tk * dk;
         float wk = Chord(tau, l) * r_px * sin(psi);
-#if SGCAL_MODE == 0
-        sum += wk * u_flat_value[v_material];
-#else
-        sum += wk * Luminance(Pk, nk, u_R_base_camera * Pk + u_t_base_camera, TexCoord(Pk, sk), v_material, v_leg,
-                              Footprint(Pk, nk));
-#endif
+        sum += wk * ShadePoint(Pk, nk, sk);
         weight += wk;
         if (t >= 1e30) { t = tk; P = Pk; }
       }
@@ -344,23 +348,13 @@ void main() {
         float c = clamp(sqrt(coverage / max(r_px, 1.0)), 0.02, 1.0);
         vec3 ng = sqrt(1.0 - c * c) * side + c * toward;
         P = A + sc * u + u_cyl_radius * ng;
-#if SGCAL_MODE == 0
-        value = u_flat_value[v_material];
-#else
-        value = Luminance(P, ng, u_R_base_camera * P + u_t_base_camera, TexCoord(P, sc), v_material, v_leg,
-                          Footprint(P, ng));
-#endif
+        value = ShadePoint(P, ng, sc);
       } else {
         value = sum / weight;
       }
     } else {
       if (t >= 1e30) discard;
-#if SGCAL_MODE == 0
-      value = u_flat_value[v_material];
-#else
-      value = Luminance(P, n, u_R_base_camera * P + u_t_base_camera, TexCoord(P, s_hit), v_material, v_leg,
-                        Footprint(P, n));
-#endif
+      value = ShadePoint(P, n, s_hit);
     }
     vec4 clip = u_projection * vec4(P, 1.0);
     gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
