@@ -1,7 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
-#include <array>
+#include <optional>
 
 #include <cmath>
 #include <cstddef>
@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "render/shaders.h"
+#include "scenes/leg_projection.h"
 #include "scenes/errors.h"
 
 namespace sgcal {
@@ -96,30 +97,6 @@ GLuint MakeFramebuffer(const GlFunctions& gl, GLuint color, GLuint depth) {
   if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw RunError("renderer: framebuffer incomplete");
   return f;
-}
-
-// The two silhouette lines of a cylinder (axis through A, unit u, radius R,
-// camera frame) in pixels: (a, b, c) with a^2 + b^2 = 1, positive inside.
-// The tangent planes through the camera centre contain u; with w the foot of
-// the perpendicular from the centre to the axis (D = |w|), their unit normals
-// are h = (R / D) w / D +- sqrt(1 - R^2 / D^2) u x w / D, so that h.A = R;
-// a pixel p lies on a plane's image where h . K^-1 (p, 1) = 0.
-std::array<Eigen::Vector3d, 2> SilhouetteLines(const Vec3& A, const Vec3& u, double R, const PinholeIntrinsics& k) {
-  const Vec3 w = A - A.dot(u) * u;
-  const double D = w.norm();
-  std::array<Eigen::Vector3d, 2> lines;
-  if (D <= R * (1.0 + 1e-9)) {  // the camera is inside: everything is covered
-    lines.fill(Eigen::Vector3d(0.0, 0.0, 1e6));
-    return lines;
-  }
-  const Vec3 ew = w / D, ev = u.cross(ew);
-  const double c = R / D, s = std::sqrt(1.0 - c * c);
-  for (int i = 0; i < 2; ++i) {
-    const Vec3 h = c * ew + (i == 0 ? s : -s) * ev;
-    Eigen::Vector3d l(h.x() / k.fx, h.y() / k.fy, h.z() - h.x() * k.cx / k.fx - h.y() * k.cy / k.fy);
-    lines[static_cast<size_t>(i)] = l / l.head<2>().norm();
-  }
-  return lines;
 }
 
 void SetMatrix(const GlFunctions& gl, GLuint program, const char* name, const Eigen::Matrix4f& M) {
@@ -468,19 +445,24 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
   gl.Enable(GL_SAMPLE_SHADING);
   gl.MinSampleShading(1.0f);
-  const bool analytic = f.analytic && m != 2;
-  gl.Uniform1i(gl.GetUniformLocation(cyl, "u_analytic"), analytic ? 1 : 0);
-  if (analytic) {
-    gl.Enable(GL_BLEND);
-    gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  }
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   for (const size_t index : f.far_to_near) {
     const CylinderImpostor& c = f.mesh.cylinders[index];
-    if (analytic) {
-      const auto lines = SilhouetteLines(c.start_camera, c.u_camera, c.radius_m, f.k);
-      for (int i = 0; i < 2; ++i)
-        gl.Uniform3f(gl.GetUniformLocation(cyl, i == 0 ? "u_line1" : "u_line2"), static_cast<float>(lines[static_cast<size_t>(i)].x()),
-                     static_cast<float>(lines[static_cast<size_t>(i)].y()), static_cast<float>(lines[static_cast<size_t>(i)].z()));
+    // Exact coverage needs the silhouette lines: the truth's (scenes/leg_projection.h), with line 2
+    // negated so that both are positive inside. Without them (the camera inside the cylinder, or an
+    // end behind it) the cylinder is point-sampled.
+    const std::optional<LegImage> image =
+        f.analytic && m != 2 ? ProjectLeg(f.k, c.start_camera, c.u_camera, c.radius_m, 0.0, c.length_m) : std::nullopt;
+    gl.Uniform1i(gl.GetUniformLocation(cyl, "u_analytic"), image ? 1 : 0);
+    if (image) {
+      gl.Enable(GL_BLEND);
+      for (size_t i = 0; i < 2; ++i) {
+        const Eigen::Vector3d l = (i == 0 ? 1.0 : -1.0) * image->lines_px[i];
+        gl.Uniform3f(gl.GetUniformLocation(cyl, i == 0 ? "u_line1" : "u_line2"), static_cast<float>(l.x()),
+                     static_cast<float>(l.y()), static_cast<float>(l.z()));
+      }
+    } else {
+      gl.Disable(GL_BLEND);
     }
     gl.Uniform3f(gl.GetUniformLocation(cyl, "u_cyl_start"), static_cast<float>(c.start_camera.x()),
                  static_cast<float>(c.start_camera.y()), static_cast<float>(c.start_camera.z()));
