@@ -275,8 +275,8 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     if (l.type != Light::Type::kEnvironment && f.lights.size() < kMaxLights) f.lights.push_back(&l);
   if (!f.flat && !f.lights.empty()) DrawShadowMaps(f, T_base_effector);
   SetSharedUniforms(f);
-  AccumulatePasses(f);
-  RenderedImage out = ReadBack(f);
+  const unsigned image_fbo = AccumulatePasses(f);
+  RenderedImage out = ReadBack(f, image_fbo);
   const GLenum error = gl.GetError();
   if (error != GL_NO_ERROR) throw RunError(fmt::format("renderer: OpenGL error 0x{:x}", error));
   return out;
@@ -477,17 +477,22 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
 }
 
 // The supersampling (or MSAA) passes, each added into the accumulation buffer with weight 1 / passes.
-void Renderer::AccumulatePasses(const Frame& f) {
+unsigned Renderer::AccumulatePasses(const Frame& f) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const bool msaa = options_.msaa_samples > 1;
   const std::vector<Eigen::Vector2d> offsets =
       msaa ? MsaaPassOffsets(options_.samples_per_pixel / options_.msaa_samples, options_.msaa_samples)
            : SupersamplingOffsets(options_.samples_per_pixel);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
-  gl.Viewport(0, 0, f.W, f.H);
-  gl.ClearColor(0, 0, 0, 0);
-  gl.Clear(GL_COLOR_BUFFER_BIT);
+  // One point-sampled pass (exact coverage included) is read from the pass target itself: accumulating
+  // it with weight 1 would only copy it (0 + 1 x v = v in float).
+  const bool single = !msaa && offsets.size() == 1;
+  if (!single) {
+    gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+    gl.Viewport(0, 0, f.W, f.H);
+    gl.ClearColor(0, 0, 0, 0);
+    gl.Clear(GL_COLOR_BUFFER_BIT);
+  }
   const float weight = 1.0f / static_cast<float>(offsets.size());
   for (size_t s = 0; s < offsets.size(); ++s) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa ? g.ms_fbo : g.pass_fbo);
@@ -520,6 +525,7 @@ void Renderer::AccumulatePasses(const Frame& f) {
       gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, g.pass_fbo);
       gl.BlitFramebuffer(0, 0, f.W, f.H, 0, 0, f.W, f.H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
+    if (single) break;
     // Add this pass into the accumulation buffer.
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
     gl.Disable(GL_DEPTH_TEST);
@@ -534,10 +540,11 @@ void Renderer::AccumulatePasses(const Frame& f) {
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }
   gl.Disable(GL_BLEND);
+  return single ? g.pass_fbo : g.accum_fbo;
 }
 
 // The accumulated image, and depth and masks when asked for, rows flipped so that v points down.
-RenderedImage Renderer::ReadBack(const Frame& f) {
+RenderedImage Renderer::ReadBack(const Frame& f, unsigned image_fbo) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const int W = f.W, H = f.H;
@@ -545,14 +552,15 @@ RenderedImage Renderer::ReadBack(const Frame& f) {
   out.width = W;
   out.height = H;
   const size_t row = static_cast<size_t>(W), pixels = row * static_cast<size_t>(H);
-  std::vector<float> buffer(pixels * 4);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
+  // Not value-initialised: ReadPixels fills every element.
+  const std::unique_ptr<float[]> buffer(new float[pixels * (options_.depth || options_.masks ? 4 : 1)]);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, image_fbo);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, W, H, GL_RED, GL_FLOAT, buffer.data());
+  gl.ReadPixels(0, 0, W, H, GL_RED, GL_FLOAT, buffer.get());
   out.value.resize(pixels);
   for (int r = 0; r < H; ++r)  // GL's row 0 is the bottom one: flip so that v points down
-    std::memcpy(out.value.data() + static_cast<size_t>(r) * row, buffer.data() + static_cast<size_t>(H - 1 - r) * row,
+    std::memcpy(out.value.data() + static_cast<size_t>(r) * row, buffer.get() + static_cast<size_t>(H - 1 - r) * row,
                 row * sizeof(float));
 
   if (options_.depth || options_.masks) {
@@ -561,13 +569,13 @@ RenderedImage Renderer::ReadBack(const Frame& f) {
     gl.ClearColor(0, 0, 0, 0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     DrawScene(f, 2, f.k.cx, f.k.cy);
-    gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, buffer.data());
+    gl.ReadPixels(0, 0, W, H, GL_RGBA, GL_FLOAT, buffer.get());
     if (options_.depth) out.depth_m.resize(pixels);
     if (options_.masks) out.mask.resize(pixels);
     if (options_.masks) out.material.assign(pixels, static_cast<std::uint8_t>(kBackground));
     for (int r = 0; r < H; ++r) {
       for (int c = 0; c < W; ++c) {
-        const float* px = buffer.data() + (static_cast<size_t>(H - 1 - r) * row + static_cast<size_t>(c)) * 4;
+        const float* px = buffer.get() + (static_cast<size_t>(H - 1 - r) * row + static_cast<size_t>(c)) * 4;
         const size_t i = static_cast<size_t>(r) * row + static_cast<size_t>(c);
         if (options_.depth) out.depth_m[i] = px[0];
         if (options_.masks) {

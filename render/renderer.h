@@ -100,8 +100,8 @@ class Renderer {
   void DrawShadowMaps(Frame& frame, const Iso3& T_base_effector);
   void SetSharedUniforms(const Frame& frame);
   void DrawScene(const Frame& frame, int program_mode, double cx, double cy);
-  void AccumulatePasses(const Frame& frame);
-  RenderedImage ReadBack(const Frame& frame);
+  unsigned AccumulatePasses(const Frame& frame);  // the framebuffer that holds the image
+  RenderedImage ReadBack(const Frame& frame, unsigned image_fbo);
   RenderOptions options_;
   std::unique_ptr<GlContext> context_;
   std::unique_ptr<Gl> gl_;

@@ -19,11 +19,8 @@ constexpr std::uint64_t kShotStream = 0x53484f5400000000ULL;  // "SHOT"
 
 double Uniform01(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
-// Standard normal from two 64-bit words (Box-Muller, cosine branch).
-double NormalFromBits(std::uint64_t a, std::uint64_t b) {
-  const double u1 = 1.0 - Uniform01(a), u2 = Uniform01(b);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
+// Nearest integer of x >= 0 (halves up), inline: std::round is a library call here.
+double RoundNonNegative(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 // The fixed patterns' unit normals (PRNU, DSNU) depend on the seed and the
 // pixel only: drawn once per (seed, size) and kept for the next frames.
@@ -48,12 +45,12 @@ std::shared_ptr<const FixedPattern> GetFixedPattern(std::uint64_t seed, int widt
   const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
   p->prnu.resize(pixels);
   p->dsnu.resize(pixels);
+  const std::uint64_t prnu_key = StreamKey(seed, kPrnuStream), dsnu_key = StreamKey(seed, kDsnuStream);
   const int n = std::clamp(threads, 1, 64);
   ParallelForOrdered(static_cast<size_t>(n), n, [&](size_t t) {
     for (size_t i = pixels * t / static_cast<size_t>(n); i < pixels * (t + 1) / static_cast<size_t>(n); ++i) {
-      const std::uint64_t pixel = i;
-      p->prnu[i] = NormalFromBits(CounterHash(seed, kPrnuStream, 2 * pixel), CounterHash(seed, kPrnuStream, 2 * pixel + 1));
-      p->dsnu[i] = NormalFromBits(CounterHash(seed, kDsnuStream, 2 * pixel), CounterHash(seed, kDsnuStream, 2 * pixel + 1));
+      p->prnu[i] = NormalFromBits(KeyedHash(prnu_key, i));
+      p->dsnu[i] = NormalFromBits(KeyedHash(dsnu_key, i));
     }
   });
   const std::lock_guard<std::mutex> lock(mutex);
@@ -64,11 +61,14 @@ std::shared_ptr<const FixedPattern> GetFixedPattern(std::uint64_t seed, int widt
 
 }  // namespace
 
-double PoissonFromBits(double mean, std::uint64_t bits_a, std::uint64_t bits_b) {
+double PoissonFromBits(double mean, std::uint64_t bits) {
   if (mean <= 0.0) return 0.0;
-  if (mean > 64.0) return std::max(0.0, std::round(mean + std::sqrt(mean) * NormalFromBits(bits_a, bits_b)));
+  if (mean > 64.0) {
+    const double k = mean + std::sqrt(mean) * NormalFromBits(bits);
+    return k > 0.0 ? RoundNonNegative(k) : 0.0;
+  }
   // Inversion of the CDF.
-  const double u = Uniform01(bits_a);
+  const double u = Uniform01(bits);
   double p = std::exp(-mean), cdf = p;
   int k = 0;
   while (u > cdf && k < 1000) {
@@ -127,39 +127,82 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
   const double out_scale = (std::pow(2.0, out.bits) - 1.0) / y_max;
   const double cx = 0.5 * (width - 1), cy = 0.5 * (height - 1), r2_corner = cx * cx + cy * cy;
   const std::shared_ptr<const FixedPattern> pattern = o.noise ? GetFixedPattern(seed, width, height, threads) : nullptr;
-  auto rows = [&](int r_begin, int r_end) {
+  // One random stream per exposure of this frame; pixel p draws words 2p (shot) and 2p + 1 (read).
+  std::vector<std::uint64_t> exposure_keys;
+  for (int x = 0; x < o.exposures_averaged; ++x)
+    exposure_keys.push_back(StreamKey(seed, Mix64(kShotStream ^ (frame_key * 1024 + static_cast<std::uint64_t>(x)))));
+  // Everything the pixel loop reads, as locals (the compiler cannot keep `o`'s fields in registers
+  // across the stores to `out.dn`).
+  const ZigguratTables& zig = Ziggurat();
+  const bool noise = o.noise, linear = o.gamma == 1.0;
+  const int exposures = o.exposures_averaged;
+  const double photons = o.exposure_photons, vignetting = o.vignetting / r2_corner, qe = o.quantum_efficiency;
+  const double prnu_rms = o.prnu, dsnu_rms = o.dsnu_e, read_rms = o.dark_noise_e, full_well = o.full_well_e;
+  const double gain = o.gain_dn_per_e, black = o.black_level_dn, inv_gamma = 1.0 / o.gamma;
+  const double inv_exposures = 1.0 / exposures;
+  const double* prnu_map = noise ? pattern->prnu.data() : nullptr;
+  const double* dsnu_map = noise ? pattern->dsnu.data() : nullptr;
+  const std::uint64_t* keys = exposure_keys.data();
+  std::uint16_t* dn = out.dn.data();
+  // kOneLinearShot: one exposure, linear response, noise on (the default sensor), with the
+  // exposure loop and the response curve compiled out.
+  auto rows = [&]<bool kOneLinearShot>(int r_begin, int r_end) {
     for (int r = r_begin; r < r_end; ++r) {
       const float* src = blurred.ptr<float>(r);
+      const double dy2 = (r - cy) * (r - cy);
+      const size_t row = static_cast<size_t>(r) * static_cast<size_t>(width);
       for (int c = 0; c < width; ++c) {
-        const std::uint64_t pixel = static_cast<std::uint64_t>(r) * static_cast<std::uint64_t>(width) + static_cast<std::uint64_t>(c);
-        const double r2 = ((c - cx) * (c - cx) + (r - cy) * (r - cy)) / r2_corner;
-        const double mu_p = o.exposure_photons * (1.0 - o.vignetting * r2) * static_cast<double>(std::max(0.0f, src[c]));
-        const double prnu = o.noise ? o.prnu * pattern->prnu[pixel] : 0.0;
-        const double dsnu = o.noise ? o.dsnu_e * pattern->dsnu[pixel] : 0.0;
-        const double mu_e = o.quantum_efficiency * mu_p * (1.0 + prnu);
+        const size_t pixel = row + static_cast<size_t>(c);
+        const double r2 = (c - cx) * (c - cx) + dy2;
+        const double mu_p = photons * (1.0 - vignetting * r2) * static_cast<double>(std::max(0.0f, src[c]));
+        const double mu_e = noise ? qe * mu_p * (1.0 + prnu_rms * prnu_map[pixel]) : qe * mu_p;
+        const double dsnu = noise ? dsnu_rms * dsnu_map[pixel] : 0.0;
+        if constexpr (kOneLinearShot) {
+          const std::uint64_t shot_bits = KeyedHash(keys[0], 2 * pixel), read_bits = KeyedHash(keys[0], 2 * pixel + 1);
+          double e;
+          if (mu_e > 64.0) {
+            const double k = mu_e + std::sqrt(mu_e) * NormalFromBits(shot_bits, zig);
+            e = (k > 0.0 ? RoundNonNegative(k) : 0.0) + dsnu;
+          } else {
+            e = PoissonFromBits(mu_e, shot_bits) + dsnu;
+          }
+          e = std::clamp(e, 0.0, full_well);
+          const double y = gain * (e + read_rms * NormalFromBits(read_bits, zig)) + black;
+          dn[pixel] = static_cast<std::uint16_t>(RoundNonNegative(std::clamp(y, 0.0, y_max)));
+          continue;
+        }
         double sum = 0.0;
-        for (int x = 0; x < o.exposures_averaged; ++x) {
+        for (int x = 0; x < exposures; ++x) {
           // Collected charge (photo-electrons and dark signal) saturates at the full well; the
           // temporal dark (read) noise is added on readout, around the black level.
           double e = mu_e, read = 0.0;
-          if (o.noise) {
-            const std::uint64_t stream = Mix64(kShotStream ^ (frame_key * 1024 + static_cast<std::uint64_t>(x)));
-            e = PoissonFromBits(mu_e, CounterHash(seed, stream, 4 * pixel), CounterHash(seed, stream, 4 * pixel + 1)) + dsnu;
-            read = o.dark_noise_e * NormalFromBits(CounterHash(seed, stream, 4 * pixel + 2), CounterHash(seed, stream, 4 * pixel + 3));
+          if (noise) {
+            const std::uint64_t shot_bits = KeyedHash(keys[x], 2 * pixel), read_bits = KeyedHash(keys[x], 2 * pixel + 1);
+            if (mu_e > 64.0) {
+              const double k = mu_e + std::sqrt(mu_e) * NormalFromBits(shot_bits, zig);
+              e = (k > 0.0 ? RoundNonNegative(k) : 0.0) + dsnu;
+            } else {
+              e = PoissonFromBits(mu_e, shot_bits) + dsnu;
+            }
+            read = read_rms * NormalFromBits(read_bits, zig);
           }
-          e = std::clamp(e, 0.0, o.full_well_e);
-          double y = o.gain_dn_per_e * (e + read) + o.black_level_dn;
-          if (o.gamma != 1.0) y = y_max * std::pow(std::clamp(y / y_max, 0.0, 1.0), 1.0 / o.gamma);
-          sum += std::clamp(std::round(y), 0.0, y_max);
+          e = std::clamp(e, 0.0, full_well);
+          double y = gain * (e + read) + black;
+          if (!linear) y = y_max * std::pow(std::clamp(y / y_max, 0.0, 1.0), inv_gamma);
+          sum += RoundNonNegative(std::clamp(y, 0.0, y_max));
         }
-        const double mean = sum / o.exposures_averaged;
-        out.dn[pixel] = static_cast<std::uint16_t>(std::lround(mean * out_scale));
+        dn[pixel] = static_cast<std::uint16_t>(RoundNonNegative(sum * inv_exposures * out_scale));
       }
     }
   };
   const int n = std::clamp(threads, 1, 64);
+  const bool one_linear_shot = noise && linear && exposures == 1 && out_scale == 1.0;
   ParallelForOrdered(static_cast<size_t>(n), n, [&](size_t t) {
-    rows(height * static_cast<int>(t) / n, height * static_cast<int>(t + 1) / n);
+    const int begin = height * static_cast<int>(t) / n, end = height * static_cast<int>(t + 1) / n;
+    if (one_linear_shot)
+      rows.template operator()<true>(begin, end);
+    else
+      rows.template operator()<false>(begin, end);
   });
   return out;
 }

@@ -4,8 +4,8 @@
 // response curve and quantisation; N exposures averaged.
 //
 // Random numbers come from CounterHash keyed on (seed, frame key, exposure,
-// pixel) with our own samplers, so an image is the same bytes on every
-// machine and for any number of threads.
+// pixel), one 64-bit word per normal (the ziggurat NormalFromBits), so an
+// image is the same bytes on every machine and for any number of threads.
 #pragma once
 
 #include <cstdint>
@@ -35,8 +35,9 @@ std::vector<float> MeanSignalDn(const std::vector<float>& luminance, int width, 
 // are averaged (the mean is kept to 1/2^(16-bits) DN instead of rounding it away).
 int StoredBits(const SensorOptions& options);
 
-// Poisson sample with mean `mean` from uniform bits (inversion for small means,
-// a normal approximation with the exact mean and variance above 64).
-double PoissonFromBits(double mean, std::uint64_t bits_a, std::uint64_t bits_b);
+// Poisson sample with mean `mean` from one 64-bit word (inversion of the CDF
+// for small means; above 64, the nearest integer of a normal with the exact
+// mean and variance, drawn by NormalFromBits).
+double PoissonFromBits(double mean, std::uint64_t bits);
 
 }  // namespace sgcal

@@ -11,6 +11,8 @@
 
 #include "calib/simulation.h"
 #include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/identification.h"
 
 namespace sgcal {
 namespace {
@@ -44,6 +46,26 @@ TEST(ConsistencyTest, TruthPassesLikeChiSquareWrongModelsFail) {
               trials, truth_rejected);
   EXPECT_NEAR(sum_lr_truth / trials, 30.0, 9.0);
   EXPECT_LE(truth_rejected, 1);
+}
+
+// A method whose model puts the home pose outside the stroke (a poor method's
+// q0, as the paper method's on photoreal images) is still judged, and fails.
+TEST(ConsistencyTest, ModelOutsideTheStrokeIsJudgedNotRefused) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o;
+  o.calibration.method = CalibrationMethod::kMaximumLikelihood;
+  const TrialResult r = RunTrial(scene, 31, 0, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  const auto grouped = GroupByPose(r.observations, AxisPoint::kLs, "test");
+  BundleAdjustmentOptions bo;
+  bo.encoder_sigma_m = o.encoder_noise_m / std::sqrt(3.0);
+  IdentificationParameters off = r.identified;
+  const double stroke_m = r.a_priori->q_max_m() - r.a_priori->q_min_m();
+  off[ParameterIndex("q0_2")] -= 0.6 * stroke_m;  // leg 2's home reading beyond q_max
+  EXPECT_THROW(PlatformFromParameters(off, *r.a_priori, IdentificationFrames{}), InputError);
+  const ConsistencyCheck c = CheckConsistency(grouped, *r.a_priori, off, r.calibration.ml, bo);
+  EXPECT_FALSE(c.consistent) << c.Verdict();
+  EXPECT_GT(c.plane_rms_m, 10 * c.free_plane_rms_m);
 }
 
 }  // namespace

@@ -112,7 +112,7 @@ TEST(SensorModelTest, PoissonSamplerHasTheRightMoments) {
     double s = 0, s2 = 0;
     const int n = 100000;
     for (int i = 0; i < n; ++i) {
-      const double k = PoissonFromBits(mean, CounterHashForTest(2 * i), CounterHashForTest(2 * i + 1));
+      const double k = PoissonFromBits(mean, CounterHashForTest(i));
       s += k;
       s2 += k * k;
     }

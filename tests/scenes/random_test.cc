@@ -1,6 +1,9 @@
 #include "scenes/random.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -49,6 +52,51 @@ TEST(RandomTest, MomentsOfTheSamplers) {
   EXPECT_NEAR(suu / n - (su / n) * (su / n), 1.0 / 12, 5 * 0.0745 / std::sqrt(n));
   EXPECT_NEAR(sn / n, 0.0, 5 / std::sqrt(n));
   EXPECT_NEAR(snn / n, 1.0, 5 * std::sqrt(2.0 / n));
+}
+
+// The ziggurat normal against the exact CDF: Kolmogorov-Smirnov over 10^6
+// words, the moments up to the fourth, and the tails (beyond R = 3.654 the
+// sampler leaves its tables, so P(|z| > 4) tests the tail branch).
+TEST(RandomTest, ZigguratNormalMatchesTheNormalCdf) {
+  const int n = 1000000;
+  std::vector<double> z(n);
+  for (int i = 0; i < n; ++i) z[static_cast<size_t>(i)] = NormalFromBits(CounterHash(9, 11, static_cast<std::uint64_t>(i)));
+  double m1 = 0, m2 = 0, m3 = 0, m4 = 0;
+  int beyond3 = 0, beyond4 = 0;
+  for (const double v : z) {
+    ASSERT_TRUE(std::isfinite(v));
+    m1 += v;
+    m2 += v * v;
+    m3 += v * v * v;
+    m4 += v * v * v * v;
+    beyond3 += std::fabs(v) > 3.0;
+    beyond4 += std::fabs(v) > 4.0;
+  }
+  m1 /= n, m2 /= n, m3 /= n, m4 /= n;
+  // 5-sigma bounds: var(z^k) is 1, 2, 15, 96 for k = 1..4.
+  EXPECT_NEAR(m1, 0.0, 5 * std::sqrt(1.0 / n));
+  EXPECT_NEAR(m2, 1.0, 5 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(m3, 0.0, 5 * std::sqrt(15.0 / n));
+  EXPECT_NEAR(m4, 3.0, 5 * std::sqrt(96.0 / n));
+  const double p3 = std::erfc(3.0 / std::sqrt(2.0)), p4 = std::erfc(4.0 / std::sqrt(2.0));
+  EXPECT_NEAR(beyond3, n * p3, 5 * std::sqrt(n * p3));
+  EXPECT_NEAR(beyond4, n * p4, 5 * std::sqrt(n * p4) + 1);
+  std::sort(z.begin(), z.end());
+  double d = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-z[static_cast<size_t>(i)] / std::sqrt(2.0));
+    d = std::max({d, std::fabs(cdf - static_cast<double>(i) / n), std::fabs(cdf - static_cast<double>(i + 1) / n)});
+  }
+  std::printf("[ figures  ] ziggurat normal, 1e6 words: KS D = %.2e (1 %% critical value %.2e), P(|z|>3) %.5f (exact %.5f), "
+              "P(|z|>4) %.2e (exact %.2e)\n", d, 1.63 / std::sqrt(n), static_cast<double>(beyond3) / n, p3,
+              static_cast<double>(beyond4) / n, p4);
+  EXPECT_LT(d, 1.63 / std::sqrt(n));
+}
+
+// A pure function of its word, and part of the file formats' determinism.
+TEST(RandomTest, ZigguratNormalIsAFunctionOfItsWord) {
+  for (std::uint64_t i = 0; i < 1000; ++i) EXPECT_EQ(NormalFromBits(CounterHash(1, 2, i)), NormalFromBits(CounterHash(1, 2, i)));
+  EXPECT_EQ(KeyedHash(StreamKey(42, 7), 1000), CounterHash(42, 7, 1000));
 }
 
 TEST(RandomTest, UniformIntIsInRangeAndCoversIt) {
