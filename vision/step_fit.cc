@@ -1,8 +1,10 @@
 #include "vision/step_fit.h"
 
+#include <array>
 #include <cmath>
+#include <memory>
 
-#include <ceres/ceres.h>
+#include <Eigen/Dense>
 
 #include "scenes/errors.h"
 
@@ -93,23 +95,118 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     samples.push_back(std::move(I));
   }
   if (samples.size() < 10) return std::nullopt;
-  profiles.resize(samples.size());
-  ceres::Problem problem;
-  for (size_t k = 0; k < samples.size(); ++k) {
+  // Levenberg-Marquardt on the three common unknowns (delta, phi, b), each profile's four linear
+  // unknowns eliminated per profile (a 4x4 Schur complement), the Huber loss on each profile's
+  // residual norm by reweighting: the problem ceres::Solve had, without its general sparse
+  // machinery (which was most of the detector's time).
+  const size_t K = samples.size(), N = offsets.size();
+  profiles.resize(K);
+  std::vector<std::unique_ptr<ProfileCost>> costs;  // not movable (a ceres::CostFunction)
+  for (size_t k = 0; k < K; ++k) {
     const auto& I = samples[k];
-    const double lo = I.front(), hi = I.back();
-    profiles[k] = {0.5 * (lo + hi), 0.5 * (hi - lo), 0.0, 0.0};
-    problem.AddResidualBlock(new ProfileCost(offsets, I, taus[k]), new ceres::HuberLoss(o.huber_scale), line, blur,
-                             profiles[k].data());
+    profiles[k] = {0.5 * (I.front() + I.back()), 0.5 * (I.back() - I.front()), 0.0, 0.0};
+    costs.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k]));
   }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::SPARSE_SCHUR;
-  so.max_num_iterations = 30;
-  so.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  if (summary.termination_type == ceres::FAILURE || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px)
-    return std::nullopt;
+  const double huber = o.huber_scale;
+  std::vector<double> r(N), J0(2 * N), J1(N), J2(4 * N);
+  // One profile's robust cost 1/2 rho(|r_k|^2): Ceres's HuberLoss on the profile's residual block as a
+  // whole (the objective this fit has always had), i.e. least squares within a profile, and profiles
+  // whose residual norm exceeds the scale (clutter, a misfit) weighted down as a whole.
+  auto profile_cost = [&](const ProfileCost& cost, const double* g_line, const double* g_blur, const double* p) {
+    const double* params[3] = {g_line, g_blur, p};
+    if (!cost.Evaluate(params, r.data(), nullptr)) return HUGE_VAL;
+    double s2 = 0.0;
+    for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
+    return 0.5 * (s2 <= huber * huber ? s2 : 2.0 * huber * std::sqrt(s2) - huber * huber);
+  };
+  auto total_cost = [&](const double* g_line, const double* g_blur, const std::vector<std::array<double, 4>>& p) {
+    double c = 0.0;
+    for (size_t k = 0; k < K; ++k) c += profile_cost(*costs[k], g_line, g_blur, p[k].data());
+    return c;
+  };
+  double cost = total_cost(line, blur, profiles);
+  double lambda = 1e-4;
+  bool converged = false;
+  std::vector<Eigen::Matrix4d> A_inv(K);
+  std::vector<Eigen::Matrix<double, 4, 3>> B(K);
+  std::vector<Eigen::Vector4d> bp(K);
+  std::vector<std::array<double, 4>> trial_profiles(K);
+  std::vector<Eigen::Matrix4d> A(K);
+  std::vector<Eigen::Matrix<double, 4, 3>> Bk(K);
+  for (int iteration = 0; iteration < 30 && !converged && std::isfinite(cost); ++iteration) {
+    // Weighted normal equations per profile, at the current point.
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < K; ++k) {
+      const double* params[3] = {line, blur, profiles[k].data()};
+      double* jac[3] = {J0.data(), J1.data(), J2.data()};
+      costs[k]->Evaluate(params, r.data(), jac);
+      Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+      Eigen::Matrix<double, 4, 3> b = Eigen::Matrix<double, 4, 3>::Zero();
+      Eigen::Vector4d rp = Eigen::Vector4d::Zero();
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rg = Eigen::Vector3d::Zero();
+      double s2 = 0.0;
+      for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
+      const double w = s2 <= huber * huber ? 1.0 : huber / std::sqrt(s2);  // rho'(|r_k|^2)
+      for (size_t j = 0; j < N; ++j) {
+        const Eigen::Vector4d jp(J2[4 * j], J2[4 * j + 1], J2[4 * j + 2], J2[4 * j + 3]);
+        const Eigen::Vector3d jg(J0[2 * j], J0[2 * j + 1], J1[j]);
+        a.noalias() += jp * jp.transpose();
+        b.noalias() += jp * jg.transpose();
+        c.noalias() += jg * jg.transpose();
+        rp += r[j] * jp;
+        rg += r[j] * jg;
+      }
+      a *= w;
+      b *= w;
+      rp *= w;
+      C.noalias() += w * c;
+      bg += w * rg;
+      A[k] = a;
+      Bk[k] = b;
+      bp[k] = rp;
+    }
+    // Damped steps until one lowers the cost.
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      Eigen::Matrix3d S = C + lambda * Eigen::Matrix3d(C.diagonal().cwiseMax(1e-12).asDiagonal());
+      Eigen::Vector3d v = bg;
+      for (size_t k = 0; k < K; ++k) {
+        const Eigen::Matrix4d Ad = A[k] + lambda * Eigen::Matrix4d(A[k].diagonal().cwiseMax(1e-12).asDiagonal());
+        A_inv[k] = Ad.inverse();
+        B[k] = A_inv[k] * Bk[k];
+        S.noalias() -= Bk[k].transpose() * B[k];
+        v.noalias() -= B[k].transpose() * bp[k];
+      }
+      const Eigen::Vector3d dg = -S.ldlt().solve(v);
+      double trial_line[2] = {line[0] + dg[0], line[1] + dg[1]};
+      double trial_blur[1] = {blur[0] + dg[2]};
+      double step_norm = dg.squaredNorm();
+      for (size_t k = 0; k < K; ++k) {
+        const Eigen::Vector4d dp = -(A_inv[k] * bp[k] + B[k] * dg);
+        step_norm += dp.squaredNorm();
+        for (int i = 0; i < 4; ++i) trial_profiles[k][static_cast<size_t>(i)] = profiles[k][static_cast<size_t>(i)] + dp[i];
+      }
+      const double trial = dg.allFinite() ? total_cost(trial_line, trial_blur, trial_profiles) : HUGE_VAL;
+      if (trial < cost) {
+        // Ceres's default function tolerance; or a step below 1e-6 px along the whole line.
+        converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < 1e-6;
+        line[0] = trial_line[0];
+        line[1] = trial_line[1];
+        blur[0] = trial_blur[0];
+        profiles.swap(trial_profiles);
+        cost = trial;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        break;
+      }
+      lambda *= 4.0;
+      if (lambda > 1e8 || step_norm < 1e-24) {
+        converged = true;  // no step lowers the cost: at the minimum to working precision
+        break;
+      }
+    }
+  }
+  if (!std::isfinite(cost) || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px) return std::nullopt;
   StepFit fit;
   // Back to (a, b, c): rotate the normal by phi, through p0 + delta n0.
   const double c = std::cos(line[1]), s = std::sin(line[1]);
@@ -118,7 +215,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   fit.line = Eigen::Vector3d(n.x(), n.y(), -n.dot(p));
   fit.blur_px = std::abs(blur[0]);
   fit.profiles = static_cast<int>(samples.size());
-  fit.rms_grey = std::sqrt(2.0 * summary.final_cost / static_cast<double>(samples.size() * offsets.size()));
+  fit.rms_grey = std::sqrt(2.0 * cost / static_cast<double>(samples.size() * offsets.size()));
   return fit;
 }
 

@@ -20,12 +20,15 @@ std::string EdgeOptions::Validate() const {
 
 namespace {
 
-// 1.4826 x the median of |values| over every `stride`-th pixel (cv::Mat CV_32F).
+// 1.4826 x the median of |values| over every `stride`-th pixel of every `stride`-th row, staggered
+// (cv::Mat CV_32F). Stride 3 on 1024x768: 87k samples, the median within ~0.5 % (1 sigma).
 double RobustSigma(const cv::Mat& values, int stride) {
   std::vector<float> v;
-  v.reserve(values.total() / static_cast<size_t>(stride) + 1);
-  for (int r = 0; r < values.rows; r += 1)
-    for (int c = (r % stride); c < values.cols; c += stride) v.push_back(std::abs(values.at<float>(r, c)));
+  v.reserve(values.total() / static_cast<size_t>(stride * stride) + static_cast<size_t>(values.rows));
+  for (int r = 0; r < values.rows; r += stride) {
+    const float* row = values.ptr<float>(r);
+    for (int c = (r / stride) % stride; c < values.cols; c += stride) v.push_back(std::abs(row[c]));
+  }
   if (v.empty()) return 0.0;
   auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());

@@ -4,6 +4,7 @@
 #include "vision/step_fit.h"
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <ceres/ceres.h>
@@ -85,6 +86,57 @@ TEST(StepFitTest, RecoversALineFromASyntheticBlurredEdge) {
     EXPECT_NEAR(truth.x() * q.x() + truth.y() * q.y() + truth.z(), 0.0, 0.01) << "at " << s;
   }
   EXPECT_NEAR(fit->blur_px, sigma, 0.15);
+}
+
+// Seeded noisy edges (1 grey level rms on a contrast of 100, random angle and
+// blur), each fitted twice: as is, and with a bright blob (+80 grey levels)
+// over 15 % of the stretch across the edge. The clean fit is within the
+// noise-limited spread of the truth (measured 0.014 px worst); the Huber loss
+// on each profile's residual norm, which weights the blob's profiles down as a
+// whole, keeps the blob's pull on the line under 0.03 px and under half of
+// what plain least squares gives (measured 0.021 against 0.076 px).
+TEST(StepFitTest, NoisyEdgeWithClutterStaysOnTheLine) {
+  double worst_clean = 0.0, worst_shift = 0.0, worst_shift_ls = 0.0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed, 77);
+    const double angle = rng.Uniform(-0.6, 0.6), sigma = rng.Uniform(0.6, 1.2);
+    const Vec2 c(100.0 + rng.Uniform(-0.5, 0.5), 80.0 + rng.Uniform(-0.5, 0.5));
+    const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
+    const Vec2 t(-truth.y(), truth.x()), blob = c + 30.0 * t + 2.0 * Vec2(truth.x(), truth.y());
+    cv::Mat clean(160, 200, CV_32F), cluttered(160, 200, CV_32F);
+    for (int v = 0; v < clean.rows; ++v)
+      for (int u = 0; u < clean.cols; ++u) {
+        const double x = truth.x() * u + truth.y() * v + truth.z();
+        const double value = 60.0 + 50.0 * std::erf(x / (M_SQRT2 * sigma)) + rng.Normal();
+        clean.at<float>(v, u) = static_cast<float>(value);
+        cluttered.at<float>(v, u) = static_cast<float>(value + ((Vec2(u, v) - blob).norm() < 7.5 ? 80.0 : 0.0));
+      }
+    const double a2 = angle + 0.01;
+    const Eigen::Vector3d start(std::cos(a2), std::sin(a2), -(std::cos(a2) * (c.x() + 0.5) + std::sin(a2) * c.y()));
+    const auto fit = RefineLineByStepFit(clean, start, c - 50.0 * t, c + 50.0 * t);
+    const auto fit_cluttered = RefineLineByStepFit(cluttered, start, c - 50.0 * t, c + 50.0 * t);
+    StepFitOptions least_squares;
+    least_squares.huber_scale = 1e9;
+    const auto fit_ls = RefineLineByStepFit(cluttered, start, c - 50.0 * t, c + 50.0 * t, least_squares);
+    ASSERT_TRUE(fit.has_value() && fit_cluttered.has_value() && fit_ls.has_value()) << "seed " << seed;
+    for (const double s : {-40.0, 0.0, 40.0}) {  // signed distance of the fitted lines from the truth
+      auto distance = [&](const Eigen::Vector3d& l) {
+        const Vec2 n(l.x(), l.y());
+        const Vec2 q = c + s * t - (n.dot(c + s * t) + l.z()) * n;
+        return truth.x() * q.x() + truth.y() * q.y() + truth.z();
+      };
+      const double d_clean = distance(fit->line), d_cluttered = distance(fit_cluttered->line);
+      worst_clean = std::max(worst_clean, std::abs(d_clean));
+      worst_shift = std::max(worst_shift, std::abs(d_cluttered - d_clean));
+      worst_shift_ls = std::max(worst_shift_ls, std::abs(distance(fit_ls->line) - d_clean));
+      EXPECT_LT(std::abs(d_clean), 0.05) << "seed " << seed << " at " << s;
+      EXPECT_LT(std::abs(d_cluttered - d_clean), 0.03) << "seed " << seed << " at " << s;
+    }
+  }
+  std::printf("[ figures  ] step fit, 6 noisy edges: worst distance from the truth %.4f px; a blob over 15 %% of the "
+              "stretch moves the line by at most %.4f px (%.4f px with plain least squares)\n", worst_clean, worst_shift,
+              worst_shift_ls);
+  EXPECT_LT(worst_shift, 0.5 * worst_shift_ls);
 }
 
 }  // namespace
