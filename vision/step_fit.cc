@@ -108,23 +108,38 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     costs.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k]));
   }
   const double huber = o.huber_scale;
-  std::vector<double> r(N), J0(2 * N), J1(N), J2(4 * N);
-  // One profile's robust cost 1/2 rho(|r_k|^2): Ceres's HuberLoss on the profile's residual block as a
-  // whole (the objective this fit has always had), i.e. least squares within a profile, and profiles
-  // whose residual norm exceeds the scale (clutter, a misfit) weighted down as a whole.
-  auto profile_cost = [&](const ProfileCost& cost, const double* g_line, const double* g_blur, const double* p) {
-    const double* params[3] = {g_line, g_blur, p};
-    if (!cost.Evaluate(params, r.data(), nullptr)) return HUGE_VAL;
-    double s2 = 0.0;
-    for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
-    return 0.5 * (s2 <= huber * huber ? s2 : 2.0 * huber * std::sqrt(s2) - huber * huber);
+  // One evaluation of every profile at a point: residuals and Jacobians (kept, so that an accepted
+  // step's evaluation also gives the next normal equations), and the robust cost
+  // 1/2 sum_k rho(|r_k|^2): Ceres's HuberLoss on each profile's residual block as a whole (the
+  // objective this fit has always had), i.e. least squares within a profile, and a profile whose
+  // residual norm exceeds the scale (clutter, a misfit) weighted down as a whole.
+  struct Evaluation {
+    std::vector<double> r, J0, J1, J2;  // per profile k: r[k N + j], J0[2 (k N + j) + i], ...
+    std::vector<double> weight;         // rho'(|r_k|^2)
+    double cost = 0.0;
   };
-  auto total_cost = [&](const double* g_line, const double* g_blur, const std::vector<std::array<double, 4>>& p) {
-    double c = 0.0;
-    for (size_t k = 0; k < K; ++k) c += profile_cost(*costs[k], g_line, g_blur, p[k].data());
-    return c;
+  auto evaluate = [&](const double* g_line, const double* g_blur, const std::vector<std::array<double, 4>>& p,
+                      Evaluation* e) {
+    e->r.resize(K * N), e->J0.resize(2 * K * N), e->J1.resize(K * N), e->J2.resize(4 * K * N), e->weight.resize(K);
+    e->cost = 0.0;
+    for (size_t k = 0; k < K; ++k) {
+      const double* params[3] = {g_line, g_blur, p[k].data()};
+      double* jac[3] = {e->J0.data() + 2 * k * N, e->J1.data() + k * N, e->J2.data() + 4 * k * N};
+      double* r = e->r.data() + k * N;
+      if (!costs[k]->Evaluate(params, r, jac)) {
+        e->cost = HUGE_VAL;
+        return;
+      }
+      double s2 = 0.0;
+      for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
+      const bool inlier = s2 <= huber * huber;
+      e->weight[k] = inlier ? 1.0 : huber / std::sqrt(s2);
+      e->cost += 0.5 * (inlier ? s2 : 2.0 * huber * std::sqrt(s2) - huber * huber);
+    }
   };
-  double cost = total_cost(line, blur, profiles);
+  Evaluation current, trial_eval;
+  evaluate(line, blur, profiles, &current);
+  double cost = current.cost;
   double lambda = 1e-4;
   bool converged = false;
   std::vector<Eigen::Matrix4d> A_inv(K);
@@ -138,17 +153,15 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
     Eigen::Vector3d bg = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < K; ++k) {
-      const double* params[3] = {line, blur, profiles[k].data()};
-      double* jac[3] = {J0.data(), J1.data(), J2.data()};
-      costs[k]->Evaluate(params, r.data(), jac);
+      const double* r = current.r.data() + k * N;
+      const double* J0 = current.J0.data() + 2 * k * N;
+      const double* J1 = current.J1.data() + k * N;
+      const double* J2 = current.J2.data() + 4 * k * N;
       Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
       Eigen::Matrix<double, 4, 3> b = Eigen::Matrix<double, 4, 3>::Zero();
       Eigen::Vector4d rp = Eigen::Vector4d::Zero();
       Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
       Eigen::Vector3d rg = Eigen::Vector3d::Zero();
-      double s2 = 0.0;
-      for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
-      const double w = s2 <= huber * huber ? 1.0 : huber / std::sqrt(s2);  // rho'(|r_k|^2)
       for (size_t j = 0; j < N; ++j) {
         const Eigen::Vector4d jp(J2[4 * j], J2[4 * j + 1], J2[4 * j + 2], J2[4 * j + 3]);
         const Eigen::Vector3d jg(J0[2 * j], J0[2 * j + 1], J1[j]);
@@ -158,14 +171,12 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
         rp += r[j] * jp;
         rg += r[j] * jg;
       }
-      a *= w;
-      b *= w;
-      rp *= w;
+      const double w = current.weight[k];
+      A[k] = w * a;
+      Bk[k] = w * b;
+      bp[k] = w * rp;
       C.noalias() += w * c;
       bg += w * rg;
-      A[k] = a;
-      Bk[k] = b;
-      bp[k] = rp;
     }
     // Damped steps until one lowers the cost.
     for (int attempt = 0; attempt < 10; ++attempt) {
@@ -187,7 +198,11 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
         step_norm += dp.squaredNorm();
         for (int i = 0; i < 4; ++i) trial_profiles[k][static_cast<size_t>(i)] = profiles[k][static_cast<size_t>(i)] + dp[i];
       }
-      const double trial = dg.allFinite() ? total_cost(trial_line, trial_blur, trial_profiles) : HUGE_VAL;
+      double trial = HUGE_VAL;
+      if (dg.allFinite()) {
+        evaluate(trial_line, trial_blur, trial_profiles, &trial_eval);
+        trial = trial_eval.cost;
+      }
       if (trial < cost) {
         // Ceres's default function tolerance; or a step below 1e-6 px along the whole line.
         converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < 1e-6;
@@ -195,6 +210,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
         line[1] = trial_line[1];
         blur[0] = trial_blur[0];
         profiles.swap(trial_profiles);
+        std::swap(current, trial_eval);
         cost = trial;
         lambda = std::max(lambda / 3.0, 1e-9);
         break;

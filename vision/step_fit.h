@@ -19,8 +19,8 @@
 // per profile) and the Huber weights rho'(|r_k|^2) reweighted each iteration:
 // on the default scene's outlines it ends at the cost ceres::Solve reached on
 // the same problem (equal or lower, within 1e-6 relative; lines within 1e-4
-// px), at 60 % of the detector's former time. ProfileCost's analytic derivatives are checked against
-// automatic differentiation.
+// px), in half of the detector's former time. ProfileCost's analytic
+// derivatives are checked against automatic differentiation.
 #pragma once
 
 #include <functional>
