@@ -1,6 +1,7 @@
 // Time per 1024x768 frame of the default scene: flat and photoreal at the
-// default 16 samples per pixel, the sensor model alone, and a whole frame
-// with its PNG (render + sensor + encode + write).
+// default (one pass, exact coverage) and at 16 supersampling passes, the
+// sensor model alone (1 and 2 threads), and a whole frame with its PNG
+// (render + sensor + encode + write).
 //   build/bin/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <filesystem>
 
