@@ -22,6 +22,30 @@ double Uniform01(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 
 // Nearest integer of x >= 0 (halves up), inline: std::round is a library call here.
 double RoundNonNegative(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
+// Poisson(mean) by inversion of the CDF, for small means.
+double PoissonByInversion(double mean, std::uint64_t bits) {
+  if (mean <= 0.0) return 0.0;
+  const double u = Uniform01(bits);
+  double p = std::exp(-mean), cdf = p;
+  int k = 0;
+  while (u > cdf && k < 1000) {
+    ++k;
+    p *= mean / k;
+    cdf += p;
+  }
+  return k;
+}
+
+// Poisson(mean) from one word: above a mean of 64, the nearest integer of a normal with the exact
+// mean and variance (inline: the common case of the pixel loops); below, inversion of the CDF.
+inline double ShotElectrons(double mean, std::uint64_t bits, const ZigguratTables& zig) {
+  if (mean > 64.0) {
+    const double k = mean + std::sqrt(mean) * NormalFromBits(bits, zig);
+    return k > 0.0 ? RoundNonNegative(k) : 0.0;
+  }
+  return PoissonByInversion(mean, bits);
+}
+
 // The fixed patterns' unit normals (PRNU, DSNU) depend on the seed and the
 // pixel only: drawn once per (seed, size) and kept for the next frames.
 struct FixedPattern {
@@ -61,23 +85,7 @@ std::shared_ptr<const FixedPattern> GetFixedPattern(std::uint64_t seed, int widt
 
 }  // namespace
 
-double PoissonFromBits(double mean, std::uint64_t bits) {
-  if (mean <= 0.0) return 0.0;
-  if (mean > 64.0) {
-    const double k = mean + std::sqrt(mean) * NormalFromBits(bits);
-    return k > 0.0 ? RoundNonNegative(k) : 0.0;
-  }
-  // Inversion of the CDF.
-  const double u = Uniform01(bits);
-  double p = std::exp(-mean), cdf = p;
-  int k = 0;
-  while (u > cdf && k < 1000) {
-    ++k;
-    p *= mean / k;
-    cdf += p;
-  }
-  return k;
-}
+double PoissonFromBits(double mean, std::uint64_t bits) { return ShotElectrons(mean, bits, Ziggurat()); }
 
 int StoredBits(const SensorOptions& o) { return o.exposures_averaged > 1 ? 16 : o.bits; }
 
@@ -159,14 +167,7 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
         const double dsnu = noise ? dsnu_rms * dsnu_map[pixel] : 0.0;
         if constexpr (kOneLinearShot) {
           const std::uint64_t shot_bits = KeyedHash(keys[0], 2 * pixel), read_bits = KeyedHash(keys[0], 2 * pixel + 1);
-          double e;
-          if (mu_e > 64.0) {
-            const double k = mu_e + std::sqrt(mu_e) * NormalFromBits(shot_bits, zig);
-            e = (k > 0.0 ? RoundNonNegative(k) : 0.0) + dsnu;
-          } else {
-            e = PoissonFromBits(mu_e, shot_bits) + dsnu;
-          }
-          e = std::clamp(e, 0.0, full_well);
+          const double e = std::clamp(ShotElectrons(mu_e, shot_bits, zig) + dsnu, 0.0, full_well);
           const double y = gain * (e + read_rms * NormalFromBits(read_bits, zig)) + black;
           dn[pixel] = static_cast<std::uint16_t>(RoundNonNegative(std::clamp(y, 0.0, y_max)));
           continue;
@@ -178,12 +179,7 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
           double e = mu_e, read = 0.0;
           if (noise) {
             const std::uint64_t shot_bits = KeyedHash(keys[x], 2 * pixel), read_bits = KeyedHash(keys[x], 2 * pixel + 1);
-            if (mu_e > 64.0) {
-              const double k = mu_e + std::sqrt(mu_e) * NormalFromBits(shot_bits, zig);
-              e = (k > 0.0 ? RoundNonNegative(k) : 0.0) + dsnu;
-            } else {
-              e = PoissonFromBits(mu_e, shot_bits) + dsnu;
-            }
+            e = ShotElectrons(mu_e, shot_bits, zig) + dsnu;
             read = read_rms * NormalFromBits(read_bits, zig);
           }
           e = std::clamp(e, 0.0, full_well);
