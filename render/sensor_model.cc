@@ -17,15 +17,13 @@ constexpr std::uint64_t kPrnuStream = 0x50524e5500000000ULL;  // "PRNU"
 constexpr std::uint64_t kDsnuStream = 0x44534e5500000000ULL;  // "DSNU"
 constexpr std::uint64_t kShotStream = 0x53484f5400000000ULL;  // "SHOT"
 
-double Uniform01(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
-
 // Nearest integer of x >= 0 (halves up), inline: std::round is a library call here.
 double RoundNonNegative(double x) { return static_cast<double>(static_cast<std::int64_t>(x + 0.5)); }
 
 // Poisson(mean) by inversion of the CDF, for small means.
 double PoissonByInversion(double mean, std::uint64_t bits) {
   if (mean <= 0.0) return 0.0;
-  const double u = Uniform01(bits);
+  const double u = Unit53(bits);
   double p = std::exp(-mean), cdf = p;
   int k = 0;
   while (u > cdf && k < 1000) {
@@ -152,9 +150,11 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
   const double* dsnu_map = noise ? pattern->dsnu.data() : nullptr;
   const std::uint64_t* keys = exposure_keys.data();
   std::uint16_t* dn = out.dn.data();
-  // kOneLinearShot: one exposure, linear response, noise on (the default sensor), with the
-  // exposure loop and the response curve compiled out.
+  // kOneLinearShot: one exposure, linear response, noise on (the default sensor): the same code with
+  // the exposure loop, the noise test and the response curve resolved at compile time.
   auto rows = [&]<bool kOneLinearShot>(int r_begin, int r_end) {
+    const int n_exposures = kOneLinearShot ? 1 : exposures;
+    const bool with_noise = kOneLinearShot || noise;
     for (int r = r_begin; r < r_end; ++r) {
       const float* src = blurred.ptr<float>(r);
       const double dy2 = (r - cy) * (r - cy);
@@ -163,31 +163,25 @@ SensorImage ApplySensor(const std::vector<float>& luminance, int width, int heig
         const size_t pixel = row + static_cast<size_t>(c);
         const double r2 = (c - cx) * (c - cx) + dy2;
         const double mu_p = photons * (1.0 - vignetting * r2) * static_cast<double>(std::max(0.0f, src[c]));
-        const double mu_e = noise ? qe * mu_p * (1.0 + prnu_rms * prnu_map[pixel]) : qe * mu_p;
-        const double dsnu = noise ? dsnu_rms * dsnu_map[pixel] : 0.0;
-        if constexpr (kOneLinearShot) {
-          const std::uint64_t shot_bits = KeyedHash(keys[0], 2 * pixel), read_bits = KeyedHash(keys[0], 2 * pixel + 1);
-          const double e = std::clamp(ShotElectrons(mu_e, shot_bits, zig) + dsnu, 0.0, full_well);
-          const double y = gain * (e + read_rms * NormalFromBits(read_bits, zig)) + black;
-          dn[pixel] = static_cast<std::uint16_t>(RoundNonNegative(std::clamp(y, 0.0, y_max)));
-          continue;
-        }
+        const double mu_e = with_noise ? qe * mu_p * (1.0 + prnu_rms * prnu_map[pixel]) : qe * mu_p;
+        const double dsnu = with_noise ? dsnu_rms * dsnu_map[pixel] : 0.0;
         double sum = 0.0;
-        for (int x = 0; x < exposures; ++x) {
+        for (int x = 0; x < n_exposures; ++x) {
           // Collected charge (photo-electrons and dark signal) saturates at the full well; the
           // temporal dark (read) noise is added on readout, around the black level.
           double e = mu_e, read = 0.0;
-          if (noise) {
+          if (with_noise) {
             const std::uint64_t shot_bits = KeyedHash(keys[x], 2 * pixel), read_bits = KeyedHash(keys[x], 2 * pixel + 1);
             e = ShotElectrons(mu_e, shot_bits, zig) + dsnu;
             read = read_rms * NormalFromBits(read_bits, zig);
           }
           e = std::clamp(e, 0.0, full_well);
           double y = gain * (e + read) + black;
-          if (!linear) y = y_max * std::pow(std::clamp(y / y_max, 0.0, 1.0), inv_gamma);
+          if (!kOneLinearShot && !linear) y = y_max * std::pow(std::clamp(y / y_max, 0.0, 1.0), inv_gamma);
           sum += RoundNonNegative(std::clamp(y, 0.0, y_max));
         }
-        dn[pixel] = static_cast<std::uint16_t>(RoundNonNegative(sum * inv_exposures * out_scale));
+        // (One exposure stored at its own bit depth: `sum` is already the value.)
+        dn[pixel] = static_cast<std::uint16_t>(kOneLinearShot ? sum : RoundNonNegative(sum * inv_exposures * out_scale));
       }
     }
   };

@@ -9,8 +9,6 @@ constexpr int kLayers = 256;
 constexpr double kR = 3.6541528853610088;  // start of the tail
 constexpr double kV = 4.92867323399e-3;    // area of each layer (Marsaglia & Tsang's 256-layer value)
 
-double Unit53(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
-
 }  // namespace
 
 ZigguratTables::ZigguratTables() {

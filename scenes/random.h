@@ -28,6 +28,9 @@ constexpr std::uint64_t KeyedHash(std::uint64_t key, std::uint64_t counter) {
   return Mix64(key + (counter + 1) * 0x9e3779b97f4a7c15ULL);
 }
 
+// Uniform on [0, 1) from the top 53 bits of a word.
+constexpr double Unit53(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
 // Random bits for (seed, stream, counter).
 constexpr std::uint64_t CounterHash(std::uint64_t seed, std::uint64_t stream,
                                     std::uint64_t counter) {
@@ -52,7 +55,7 @@ double NormalFromBitsSlow(std::uint64_t bits, const ZigguratTables& z);  // the 
 
 // Pass `z` = Ziggurat() from outside a hot loop; the fast path is inline.
 inline double NormalFromBits(std::uint64_t bits, const ZigguratTables& z) {
-  const double u = 2.0 * (static_cast<double>(bits >> 11) * 0x1.0p-53) - 1.0;
+  const double u = 2.0 * Unit53(bits) - 1.0;
   const auto i = static_cast<unsigned>(bits & 0xff);
   if ((u < 0.0 ? -u : u) < z.ratio[i]) return u * z.x[i];  // inside the layer's rectangle
   return NormalFromBitsSlow(bits, z);
@@ -66,7 +69,7 @@ class Rng {
 
   std::uint64_t NextBits() { return CounterHash(seed_, stream_, counter_++); }
   // Uniform on [0, 1) with 53 random bits.
-  double Uniform01() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
+  double Uniform01() { return Unit53(NextBits()); }
   // Uniform on [lo, hi).
   double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform01(); }
   // Standard normal (Box-Muller; one of each pair is used, for simplicity of replay).
