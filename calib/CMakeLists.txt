@@ -1,5 +1,5 @@
 add_library(sgcal_calib calibration_report.cc evaluation.cc measurements.cc outline_plane_covariance.cc joint_centre.cc plate_from_distances.cc encoder_offsets.cc
-                        paper_calibration.cc bundle_adjustment.cc consistency.cc parameter_uncertainty.cc simulation.cc pose_selection.cc)
+                        paper_calibration.cc bundle_adjustment.cc consistency.cc solution_check.cc parameter_uncertainty.cc simulation.cc pose_selection.cc)
 sgcal_target_defaults(sgcal_calib)
 find_package(Ceres REQUIRED)
 find_package(Threads REQUIRED)

@@ -9,6 +9,7 @@
 #include "calib/calibration_report.h"
 #include "calib/measurements.h"
 #include "calib/paper_calibration.h"
+#include "calib/solution_check.h"
 #include "io/json_file.h"
 #include "io/output_dir.h"
 #include "pipeline/log.h"
@@ -25,7 +26,7 @@ struct CalibrateArgs {
   double loss_scale_um = 100.0;
   int max_iterations = 500;
   double outlier_threshold = 5.0;
-  bool full_report = false, ml_outline_bias = false;
+  bool full_report = false, ml_outline_bias = false, strict = false, no_self_check = false;
 };
 
 void RunCalibrate(const CalibrateArgs& a) {
@@ -43,20 +44,39 @@ void RunCalibrate(const CalibrateArgs& a) {
   if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
   LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
           scene.name, a.method, a.axis_point);
-  const CalibrationSummary s =
-      Calibrate(LoadMeasurements(a.observations, scene, o.axis_point), scene.platform, o, a.observations);
+  const std::vector<PlacementMeasurements> measurements = LoadMeasurements(a.observations, scene, o.axis_point);
+  const CalibrationSummary s = Calibrate(measurements, scene.platform, o, a.observations);
   if (a.full_report)
     std::fprintf(stderr, "%s", s.FullReport().c_str());
   else
     LogDebug("{}", s.FullReport());
-  WriteTextFileAtomic(a.out, CalibrationResultJson(s).dump(2) + "\n");
+  // Does the result make sense? No truth needed (calib/solution_check.h).
+  SolutionCheckOptions check_options;
+  check_options.ml = o.ml;
+  check_options.check_consistency = !a.no_self_check;
+  if (!a.no_self_check) LogInfo("calibrate: checking the result against the data (likelihood-ratio self-check)");
+  const SolutionCheck check = CheckSolution(measurements, scene.platform, s.identified, s.ml, check_options);
+  nlohmann::json result = CalibrationResultJson(s);
+  result["verdict"] = ToString(check.verdict);
+  result["check"] = check.Json();
+  WriteTextFileAtomic(a.out, result.dump(2) + "\n");
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
+  std::printf("verdict: %s\n", check.Verdict().c_str());
   for (const PlacementReport& p : s.placements)
     for (const JointCentreFit& f : p.joints)
       if (f.verdict == ClearanceVerdict::kClearance || f.verdict == ClearanceVerdict::kPossibleClearance || !f.outlier_poses.empty())
         std::printf("  placement %d, joint A%d: %s (distance RMS %.1f um, noise predicts %.1f um)%s\n", p.placement, f.leg,
                     ToString(f.verdict), f.rms_m * 1e6, f.expected_rms_m * 1e6,
                     f.outlier_poses.empty() ? "" : fmt::format(", {} outlier poses left out", f.outlier_poses.size()).c_str());
+  std::fflush(stdout);
+  if (check.verdict == SolutionVerdict::kImplausible)
+    throw RunError(fmt::format("calibrate: the result is implausible (written to {} for inspection, \"verdict\": "
+                               "\"implausible\"): {}",
+                               a.out, check.Verdict()));
+  if (a.strict && check.verdict == SolutionVerdict::kInconsistent)
+    throw RunError(fmt::format("calibrate --strict: the result is inconsistent with the data (written to {} for "
+                               "inspection): {}",
+                               a.out, check.Verdict()));
 }
 
 }  // namespace
@@ -95,6 +115,13 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--ml-outline-bias", a->ml_outline_bias,
                "Method ml: also estimate one outline bias (the detected outlines sit b |X| inside the silhouette; "
                "reported in urad as outline_bias_rad)");
+  cmd->add_flag("--strict", a->strict,
+               "Exit 1 also when the result is only inconsistent with the data (the likelihood-ratio self-check "
+               "fails); an implausible result (offsets outside the stroke, forward kinematics failing at observed "
+               "poses) always exits 1");
+  cmd->add_flag("--no-self-check", a->no_self_check,
+               "Skip the likelihood-ratio self-check (one extra ml fit for --method paper); the stroke and "
+               "forward-kinematics checks still run");
   cmd->add_flag("--full-report", a->full_report, "Print every step's full report on stderr");
   cmd->callback([a] { RunCalibrate(*a); });
 }

@@ -114,8 +114,7 @@ std::string RunExperimentResult::BriefReport() const {
   }
   for (const RunMethodResult& m : methods)
     if (m.ok)
-      s += fmt::format("{:<6} self-check (no truth needed): {}\n", ToString(m.method),
-                       m.check ? m.check->Verdict() : "not made: " + m.check_error);
+      s += fmt::format("{:<6} verdict (no truth needed): {}\n", ToString(m.method), m.check.Verdict());
   s += "(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n";
   s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s, calibrate {:.2f} s, total {:.1f} s\n",
                    detected.legs_ok, detected.legs, render_s, detect_s, calibrate_s, total_s);
@@ -211,21 +210,28 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
       continue;
     }
     LogDebug("{}", m.calibration.FullReport());
-    try {
-      if (m.calibration.ml && !free_fit) free_fit = *m.calibration.ml;
-      if (!free_fit) free_fit = CalibrateBundleAdjustment(measurements, a_priori.platform, co.ml);
-      m.check = CheckConsistency(measurements, a_priori.platform, m.calibration.identified, free_fit, co.ml);
-    } catch (const std::runtime_error& e) {
-      m.check_error = e.what();
+    if (m.calibration.ml && !free_fit) free_fit = *m.calibration.ml;
+    if (!free_fit) {
+      try {
+        free_fit = CalibrateBundleAdjustment(measurements, a_priori.platform, co.ml);
+      } catch (const std::runtime_error&) {
+        // CheckSolution says why the self-check could not be made.
+      }
     }
+    SolutionCheckOptions check_options;
+    check_options.ml = co.ml;
+    m.check = CheckSolution(measurements, a_priori.platform, m.calibration.identified, free_fit, check_options);
+    if (m.check.verdict != SolutionVerdict::kPlausible) LogInfo("run: method {}: {}", method, m.check.Verdict());
     m.before = EvaluateAccuracy(r.ground_truth, m.calibration.initial, scene.platform, readings);
     m.after = EvaluateAccuracy(r.ground_truth, m.calibration.identified, scene.platform, readings);
     if (m.after.poses == 0)
       LogInfo("run: method {}: forward kinematics of the identified model failed on every accuracy pose", method);
     json mj = MethodJson(r.ground_truth, m);
     mj["status"] = "ok";
-    mj["self_check"] = m.check ? m.check->Json() : json{{"error", m.check_error}};
-    mj["verdict"] = m.check ? m.check->Verdict() : "not checked: " + m.check_error;
+    const json check = m.check.Json();
+    mj["self_check"] = check["self_check"];
+    mj["solution_check"] = check;
+    mj["verdict"] = m.check.Verdict();
     WriteTextFileAtomic(File(out_dir, !first_ok ? "calibration.json" : "calibration_" + method + ".json"),
                         mj["calibration"].dump(2) + "\n");
     if (!first_ok)

@@ -22,7 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "calib/consistency.h"
+#include "calib/solution_check.h"
 #include "calib/evaluation.h"
 #include "calib/paper_calibration.h"
 #include "render/dataset.h"
@@ -53,8 +53,7 @@ struct RunMethodResult {
   std::string error;                        // why the method failed (ok false)
   CalibrationSummary calibration;
   AccuracySummary before, after;
-  std::optional<ConsistencyCheck> check;    // the model against the data, no truth needed (calib/consistency.h)
-  std::string check_error;                  // why the check could not be made
+  SolutionCheck check;                      // the model against the data, no truth needed (calib/solution_check.h)
 };
 
 struct RunExperimentResult {

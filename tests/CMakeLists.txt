@@ -22,7 +22,7 @@ sgcal_part_tests(vision LIBS sgcal_vision SOURCES
   vision/cylinder_axis_test.cc vision/line_fit_test.cc vision/step_fit_test.cc vision/subpixel_edges_test.cc)
 sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc
                  calib/bundle_adjustment_test.cc calib/pose_selection_test.cc
-                 calib/consistency_test.cc)
+                 calib/consistency_test.cc calib/solution_check_test.cc)
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES

@@ -15,6 +15,27 @@ for f in observations.json a_priori.yaml truth.yaml ground_truth.json calibratio
 done
 "$sgcal" -q calibrate --observations "$t/observations.json" --scene "$t/a_priori.yaml" --out "$work/again.json" >/dev/null
 "$sgcal" -q calibrate --method ml --observations "$t/observations.json" --scene "$t/a_priori.yaml" --out "$work/again_ml.json" >/dev/null
+# Every result carries a verdict (calib/solution_check.h); ml's own is plausible.
+grep -q '"verdict": "plausible"' "$work/again_ml.json"
+grep -q '"verdict": "\(plausible\|inconsistent\)"' "$work/again.json"
+# An a priori whose q0_1 is 40 mm off (the stroke is 100 mm): the data put q0_1 back at the truth, farther from the
+# a priori than a quarter of the stroke, so the result is implausible: exit 1, the result kept for inspection.
+/usr/bin/python3 - "$t/a_priori.yaml" "$work/a_priori_off.yaml" <<'PY'
+import re, sys
+s = open(sys.argv[1]).read()
+s, n = re.subn(r"(encoder_offsets_m: \[)([-0-9.e]+)", lambda m: m.group(1) + repr(float(m.group(2)) + 0.04), s)
+assert n == 1
+open(sys.argv[2], "w").write(s)
+PY
+set +e
+"$sgcal" -q calibrate --method ml --observations "$t/observations.json" --scene "$work/a_priori_off.yaml" \
+  --out "$work/off.json" >"$work/off_stdout.txt" 2>"$work/off_stderr.txt"
+rc=$?
+set -e
+[ "$rc" = 1 ] || { echo "implausible result: expected exit 1, got $rc"; cat "$work/off_stderr.txt"; exit 1; }
+grep -q "is implausible (written to $work/off.json" "$work/off_stderr.txt"
+grep -q "^verdict: implausible: q0_1 = " "$work/off_stdout.txt"
+grep -q '"verdict": "implausible"' "$work/off.json"
 # sgcal compare: the same result against the trial's truth.
 "$sgcal" compare --result "$t/calibration.json" --truth "$t/truth.yaml" --a-priori "$t/a_priori.yaml" \
   --out "$work/comparison.json" >"$work/compare.txt"
