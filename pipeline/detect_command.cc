@@ -1,13 +1,18 @@
 #include "pipeline/detect_command.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "io/dataset_file.h"
+#include "io/json_file.h"
+#include "io/observations.h"
 #include "io/output_dir.h"
+#include "pipeline/detection_truth.h"
 #include "pipeline/log.h"
+#include "scenes/errors.h"
 #include "scenes/scene_yaml.h"
 #include "vision/detect_dataset.h"
 
@@ -15,7 +20,7 @@ namespace sgcal {
 namespace {
 
 struct DetectArgs {
-  std::string dataset, out, scene, detector = "model", overlay;
+  std::string dataset, out, scene, detector = "model", overlay, truth_report;
   bool model_free = false, force = false, fixed_edges = false;
   int threads = 2;
 };
@@ -35,6 +40,13 @@ void RunDetect(const DetectArgs& a) {
     inputs.push_back(dataset.Path(e.image));
   }
   PrepareOutputFile(a.out, "--out", inputs);
+  if (!a.truth_report.empty()) {
+    if (std::none_of(dataset.frames.begin(), dataset.frames.end(), [](const DatasetEntry& e) { return e.frame_is_truth; }))
+      throw InputError(dataset.manifest_path(), "frames[].truth", "a rendered dataset's truth files for --truth-report",
+                       "no frame with truth (imported images)");
+    inputs.push_back(a.out);
+    PrepareOutputFile(a.truth_report, "--truth-report", inputs);
+  }
   const Scene scene = LoadSceneFile(scene_file);
   std::optional<StagedOutputDir> overlays;
   if (!a.overlay.empty()) {
@@ -45,6 +57,13 @@ void RunDetect(const DetectArgs& a) {
   const DetectSummary s = DetectDataset(dataset, scene, o, a.out, FrameProgress("detected"));
   if (overlays) overlays->Commit();
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
+  if (!a.truth_report.empty()) {
+    const DetectionTruthSummary t = EvaluateDetectionAgainstTruth(dataset, LoadObservations(a.out));
+    const nlohmann::json j = {{"format", "sgcal-detection-truth"}, {"version", 1}, {"dataset", a.dataset},
+                              {"observations", a.out}, {"detector", a.detector}, {"detection_truth", t.ToJson()}};
+    WriteTextFileAtomic(a.truth_report, j.dump(2) + "\n");
+    std::printf("%s: %s\n", a.truth_report.c_str(), t.BriefReport().c_str());
+  }
 }
 
 }  // namespace
@@ -70,6 +89,9 @@ void AddDetectCommand(CLI::App& app) {
                 "fewer dim legs found, those found slightly more accurate (docs/vision.md)");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red; "
                                            "predicted outline samples hidden magenta, crowded orange)");
+  cmd->add_option("--truth-report", a->truth_report,
+                  "Also score the observations against the dataset's exact truth (recall, outline offset RMS and "
+                  "signed bias; docs/vision.md) and write it as JSON (sgcal-detection-truth)");
   cmd->add_flag("--force", a->force,
                 "Write the overlays into an existing folder that is not an earlier `sgcal detect --overlay` output "
                 "(beside its files, replacing only same-named ones)");

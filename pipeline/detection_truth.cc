@@ -50,15 +50,17 @@ json DetectionTruthSummary::ToJson() const {
           {"offset_samples", offset_samples},
           {"offset_rms_px", offset_rms_px},
           {"offset_median_px", offset_median_px},
-          {"offset_max_px", offset_max_px}};
+          {"offset_max_px", offset_max_px},
+          {"offset_mean_outward_px", offset_mean_outward_px}};
 }
 
 std::string DetectionTruthSummary::BriefReport() const {
   return fmt::format("against the truth: recall {}/{} ({:.2f} %) of fully visible legs with contrast >= 5x noise, "
                      "{}/{} of visible legs; {} reported ok on occluded legs, {} on legs out of view; outline "
-                     "offset RMS {:.4f} px (median {:.4f}, max {:.3f}, {} samples)",
+                     "offset RMS {:.4f} px (median {:.4f}, max {:.3f}, mean outward {:+.4f}, {} samples)",
                      strong_found, strong, 100.0 * recall_strong(), visible_found, visible, ok_on_occluded,
-                     ok_on_out_of_view, offset_rms_px, offset_median_px, offset_max_px, offset_samples);
+                     ok_on_out_of_view, offset_rms_px, offset_median_px, offset_max_px, offset_mean_outward_px,
+                     offset_samples);
 }
 
 DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set) {
@@ -66,7 +68,7 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
   std::map<std::string, const DatasetEntry*> entries;
   for (const DatasetEntry& e : dataset.frames) entries[e.id] = &e;
   std::vector<double> offsets;
-  double offset2 = 0.0;
+  double offset2 = 0.0, outward_sum = 0.0;
   for (const FrameObservation& f : set.frames) {
     const auto it = entries.find(f.id);
     if (it == entries.end() || !it->second->frame_is_truth) continue;
@@ -114,9 +116,19 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
             const Vec2 p = T.segments[i][0] + a * (T.segments[i][1] - T.segments[i][0]);
             // The detected line's distance to the true outline's point (orientation-free).
             double best = 1e9;
-            for (const Eigen::Vector3d& l : o.lines_px) best = std::min(best, std::abs(l.x() * p.x() + l.y() * p.y() + l.z()));
+            const Eigen::Vector3d* nearest = nullptr;
+            for (const Eigen::Vector3d& l : o.lines_px) {
+              const double d = std::abs(l.x() * p.x() + l.y() * p.y() + l.z());
+              if (d < best) best = d, nearest = &l;
+            }
             offsets.push_back(best);
             offset2 += best * best;
+            // Signed: outward (the leg drawn wider) when p and the other outline lie on the same side of the
+            // detected line, inward when the line runs between them.
+            const Vec2 q = T.segments[1 - i][0] + a * (T.segments[1 - i][1] - T.segments[1 - i][0]);
+            const double side_p = nearest->x() * p.x() + nearest->y() * p.y() + nearest->z();
+            const double side_q = nearest->x() * q.x() + nearest->y() * q.y() + nearest->z();
+            outward_sum += (side_p * side_q > 0.0 ? 1.0 : -1.0) * best;
           }
       }
       if (!T.fully_visible) continue;
@@ -143,6 +155,7 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
     s.offset_rms_px = std::sqrt(offset2 / static_cast<double>(offsets.size()));
     s.offset_max_px = *std::max_element(offsets.begin(), offsets.end());
     s.offset_median_px = Median(offsets);
+    s.offset_mean_outward_px = outward_sum / static_cast<double>(offsets.size());
   }
   return s;
 }

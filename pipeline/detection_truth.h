@@ -12,7 +12,8 @@
 //  - recall_strong: detected `ok` among fully visible legs with contrast >= 5x noise;
 //  - ok_on_occluded / ok_on_out_of_view: legs reported `ok` that the truth marks hidden;
 //  - offset_rms_px: the detected lines' distance to the true ones at 1/4, 1/2
-//    and 3/4 of the true segment, over legs detected ok and visible.
+//    and 3/4 of the true segment, over legs detected ok and visible;
+//    offset_mean_outward_px the same distances signed, outward positive (a bias).
 #pragma once
 
 #include <map>
@@ -32,6 +33,7 @@ struct DetectionTruthSummary {
   int hidden = 0, ok_on_occluded = 0, ok_on_out_of_view = 0;
   int offset_samples = 0;
   double offset_rms_px = 0.0, offset_median_px = 0.0, offset_max_px = 0.0;
+  double offset_mean_outward_px = 0.0;  // signed mean: > 0 when the detected legs are wider than the truth
   std::map<std::string, int> strong_missed;  // detector's status (reason) -> count
   double recall_strong() const { return strong ? static_cast<double>(strong_found) / strong : 1.0; }
   nlohmann::json ToJson() const;

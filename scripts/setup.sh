@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in deps/debian-packages.txt.
+# Installs the Debian packages listed in deps/debian-packages.txt; with
+# --optional also deps/debian-optional-packages.txt (checking tools: Blender).
 # Idempotent: does nothing (and needs no network) when all are installed.
 # Must run as root (or with sudo available) on Debian 12.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-mapfile -t pkgs < <(grep -vE '^\s*(#|$)' "$here/deps/debian-packages.txt")
+lists=("$here/deps/debian-packages.txt")
+case "${1:-}" in
+  "") ;;
+  --optional) lists+=("$here/deps/debian-optional-packages.txt") ;;
+  *) echo "setup: unknown option '$1' (expected nothing or --optional)" >&2; exit 2 ;;
+esac
+mapfile -t pkgs < <(grep -hvE '^\s*(#|$)' "${lists[@]}")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
