@@ -21,7 +21,7 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
-  bool model_free = false, force = false, fixed_edges = false;
+  bool model_free = false, force = false, fixed_edges = false, step_curvature = false;
   int threads = 2;
 };
 
@@ -30,6 +30,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.kind = ParseDetectorKind(a.detector);
   o.detector.model_free = a.model_free;
   o.detector.edges.adaptive = !a.fixed_edges;
+  o.detector.step_curvature = a.step_curvature;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -87,6 +88,10 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_flag("--fixed-edges", a->fixed_edges,
                 "Fixed edge thresholds (5 / 15 grey levels per px) instead of 3 / 8 x the image's gradient noise: "
                 "fewer dim legs found, those found slightly more accurate (docs/vision.md)");
+  cmd->add_flag("--step-curvature", a->step_curvature,
+                "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "
+                "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "
+                "default)");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red; "
                                            "predicted outline samples hidden magenta, crowded orange)");
   cmd->add_option("--truth-report", a->truth_report,

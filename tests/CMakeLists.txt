@@ -126,6 +126,19 @@ if(SGCAL_BUILD_RENDER)
   add_test(NAME cli.run_one_method_fails COMMAND ${CLI_TEST} 0 "paper  FAILED: " --
            ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run-three-legs.yaml --shots 1 --samples 4
            --out ${CMAKE_CURRENT_BINARY_DIR}/run_three_legs)
+  # Detection scored against the truth (recall, offset RMS, signed bias), on the flat render.
+  add_test(NAME cli.detect_truth_report COMMAND /bin/sh -c "\"$0\" -q detect --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py)
+  set_tests_properties(cli.detect_truth_report PROPERTIES DEPENDS cli.render_flat)
+  add_test(NAME cli.detect_truth_report_is_input COMMAND ${CLI_TEST} 2 "is the input" -- ${SGCAL_BIN} detect
+           --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tr_same.json
+           --truth-report ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat/manifest.json)
+  set_tests_properties(cli.detect_truth_report_is_input PROPERTIES DEPENDS cli.render_flat)
+  # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
+  add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)
+  set_tests_properties(blender.cycles_geometry PROPERTIES DEPENDS cli.render_flat SKIP_RETURN_CODE 77 TIMEOUT 900)
   add_test(NAME cli.detect_model_free COMMAND ${CLI_TEST} 0 "45 frames" -- ${SGCAL_BIN} -q detect --model-free --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_model_free.json)
   set_tests_properties(cli.detect_model_free PROPERTIES DEPENDS cli.render_flat)
   # Model-free cylinders against the truth: >= 80 % of the legs in view (measured 88 %), all oriented, median < 0.05 px.

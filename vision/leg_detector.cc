@@ -359,8 +359,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
         const auto& clearance = leg.clearance[i];
         const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
+        const Vec2 other = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
+        const int inside = !o.step_curvature ? 0
+                           : f.line.x() * other.x() + f.line.y() * other.y() + f.line.z() > 0.0 ? 1 : -1;
         if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
-                                                  clearance.empty() ? std::function<bool(const Vec2&)>() : usable))
+                                                  clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
+                                                  inside))
           f.line = step->line;
       }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.

@@ -52,6 +52,12 @@ struct DetectorOptions {
   // kInconsistentWidth: one line was fitted to another edge. 0: off.
   double max_width_error_px = 1.0;
   StepFitOptions step;  // kModelStep
+  // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
+  // silhouette a cylinder's normal turns as sqrt(distance), so does any shading. Off by default: on six
+  // small runs' images it lowers the median outline error (0.0123-0.0147 vs 0.0133-0.0161 px) but adds an
+  // outward bias of +0.006..+0.012 px and leaves ml's dX where it was (mean 0.205 vs 0.198 mm); on Cycles
+  // images it helps a little (bias -0.114 vs -0.139 px; docs/vision.md).
+  bool step_curvature = false;
   // Clearance (scenes/outline_visibility.h): the prediction marks where another part of the model hides or
   // crowds each outline within band_px + clearance_margin_px (the margin for the a priori model's error);
   // only edge points at clear samples are used. A line that is not hidden over at least

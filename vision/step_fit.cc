@@ -20,11 +20,63 @@ double Bilinear(const cv::Mat& img, double u, double v) {
   return (1 - fv) * ((1 - fu) * a + fu * b) + fv * ((1 - fu) * c + fu * d);
 }
 
+// g(z) = E[sqrt(max(z - T, 0))], T ~ N(0, 1), and g'(z), tabulated on [kZ0, kZ1] (step 1/128, cubic Hermite
+// between nodes), asymptotic beyond (g = sqrt(z) (1 - 1/(8 z^2) - 15/(128 z^4)) + O(z^-5.5)): the unit-blur square-root
+// ramp, Q(x; s) = sqrt(s) g(x / s).
+constexpr double kZ0 = -8.0, kZ1 = 16.0, kDz = 1.0 / 128.0;
+struct SqrtRampTable {
+  std::vector<double> g, dg;
+  SqrtRampTable() {
+    const int n = static_cast<int>((kZ1 - kZ0) / kDz) + 1;
+    g.resize(static_cast<size_t>(n));
+    dg.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const double z = kZ0 + i * kDz;
+      // u = w^2: g = int_0^inf 2 w^2 phi(z - w^2) dw, g' = int 2 w^2 phi'(z - w^2) dw (Simpson).
+      const double w0 = std::sqrt(std::max(0.0, z - 9.0)), w1 = std::sqrt(std::max(0.0, z + 9.0));
+      const int m = 2000;
+      const double h = (w1 - w0) / m;
+      double sg = 0.0, sdg = 0.0;
+      for (int k = 0; k <= m; ++k) {
+        const double w = w0 + k * h, y = z - w * w;
+        const double ph = 0.3989422804014327 * std::exp(-0.5 * y * y);
+        const double c = (k == 0 || k == m) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+        sg += c * 2.0 * w * w * ph;
+        sdg += c * 2.0 * w * w * (-y * ph);
+      }
+      g[static_cast<size_t>(i)] = sg * h / 3.0;
+      dg[static_cast<size_t>(i)] = sdg * h / 3.0;
+    }
+  }
+};
+
+void SqrtRamp(double z, double* g, double* dg) {
+  static const SqrtRampTable table;
+  if (z <= kZ0) {
+    *g = 0.0, *dg = 0.0;
+    return;
+  }
+  if (z >= kZ1) {
+    const double r = std::sqrt(z), z2 = z * z, z4 = z2 * z2;
+    *g = r * (1.0 - 1.0 / (8.0 * z2) - 15.0 / (128.0 * z4));
+    *dg = 0.5 / r * (1.0 + 3.0 / (8.0 * z2) + 105.0 / (128.0 * z4));
+    return;
+  }
+  // Cubic Hermite on (g, g') at the nodes, and its exact derivative: the Jacobian is that of the value.
+  const double f = (z - kZ0) / kDz;
+  const auto i = static_cast<size_t>(f);
+  const double t = f - static_cast<double>(i), t2 = t * t, t3 = t2 * t;
+  const double g0 = table.g[i], g1 = table.g[i + 1], m0 = kDz * table.dg[i], m1 = kDz * table.dg[i + 1];
+  *g = (2 * t3 - 3 * t2 + 1) * g0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * g1 + (t3 - t2) * m1;
+  *dg = ((6 * t2 - 6 * t) * g0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * g1 + (3 * t2 - 2 * t) * m1) / kDz;
+}
+
 }  // namespace
 
-ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px)
-    : d_(std::move(offsets_px)), I_(std::move(intensities)), tau_(tau_px) {
+ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px, int inside)
+    : d_(std::move(offsets_px)), I_(std::move(intensities)), tau_(tau_px), inside_(inside) {
   SGCAL_CHECK(d_.size() == I_.size() && !d_.empty(), "profile: offsets and intensities differ in size");
+  SGCAL_CHECK(inside >= -1 && inside <= 1, "profile: inside must be -1, 0 or +1");
   set_num_residuals(static_cast<int>(d_.size()));
   mutable_parameter_block_sizes()->assign({2, 1, 4});
 }
@@ -43,11 +95,25 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
     const double Phi = 0.5 * (1.0 + step);
     const double phi = 0.3989422804014327 * std::exp(-0.5 * z * z);
     const double ramp_pos = x * Phi + s * phi, ramp_neg = -x * (1.0 - Phi) + s * phi;
-    residuals[j] = p[0] + p[1] * step + p[2] * ramp_pos + p[3] * ramp_neg - I_[j];
+    double q = 0.0, dq_dx = 0.0, dq_ds = 0.0;
+    if (inside_) {
+      // The square-root ramp on the leg's side, Q(inside x; s) = sqrt(s) g(inside z).
+      double g, dg;
+      SqrtRamp(inside_ * z, &g, &dg);
+      const double rs = std::sqrt(s);
+      q = rs * g;
+      dq_dx = inside_ * dg / rs;
+      dq_ds = (0.5 * g - inside_ * z * dg) / rs;
+    }
+    // The leg's side: the square-root ramp instead of the linear one.
+    double b2 = ramp_pos, b3 = ramp_neg, d2x = Phi, d3x = Phi - 1.0, d2s = phi, d3s = phi;
+    if (inside_ > 0) b2 = q, d2x = dq_dx, d2s = dq_ds;
+    if (inside_ < 0) b3 = q, d3x = dq_dx, d3s = dq_ds;
+    residuals[j] = p[0] + p[1] * step + p[2] * b2 + p[3] * b3 - I_[j];
     if (!jacobians) continue;
     // d step/dx = 2 phi / s, d step/ds = -2 phi z / s; d R+/dx = Phi, d R-/dx = Phi - 1, d R+-/ds = phi.
-    const double dr_dx = p[1] * 2.0 * phi / s + p[2] * Phi + p[3] * (Phi - 1.0);
-    const double dr_ds = -p[1] * 2.0 * phi * z / s + (p[2] + p[3]) * phi;
+    const double dr_dx = p[1] * 2.0 * phi / s + p[2] * d2x + p[3] * d3x;
+    const double dr_ds = -p[1] * 2.0 * phi * z / s + p[2] * d2s + p[3] * d3s;
     if (jacobians[0]) {
       jacobians[0][2 * j] = -dr_dx;
       jacobians[0][2 * j + 1] = -dr_dx * tau_ * (1.0 + tan_phi * tan_phi);
@@ -56,8 +122,8 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
     if (jacobians[2]) {
       jacobians[2][4 * j] = 1.0;
       jacobians[2][4 * j + 1] = step;
-      jacobians[2][4 * j + 2] = ramp_pos;
-      jacobians[2][4 * j + 3] = ramp_neg;
+      jacobians[2][4 * j + 2] = b2;
+      jacobians[2][4 * j + 3] = b3;
     }
   }
   return true;
@@ -65,7 +131,8 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
 
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& o,
-                                           const std::function<bool(const Vec2&)>& usable) {
+                                           const std::function<bool(const Vec2&)>& usable, int inside) {
+  SGCAL_CHECK(inside >= -1 && inside <= 1, "step fit: inside must be -1, 0 or +1");
   const Vec2 n0(l0.x(), l0.y());
   const Vec2 t0(-n0.y(), n0.x());
   // Reference point: the middle of the stretch, on the initial line.
@@ -105,7 +172,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   for (size_t k = 0; k < K; ++k) {
     const auto& I = samples[k];
     profiles[k] = {0.5 * (I.front() + I.back()), 0.5 * (I.back() - I.front()), 0.0, 0.0};
-    costs.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k]));
+    costs.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k], inside));
   }
   const double huber = o.huber_scale;
   // One evaluation of every profile at a point: residuals and Jacobians (kept, so that an accepted

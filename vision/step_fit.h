@@ -11,6 +11,12 @@
 // x = d_j - e_k, z = x / s, Phi and phi the standard normal CDF and density,
 //   I_kj = m_k + a_k erf(z / sqrt 2) + c+_k R(x) + c-_k R(-x)  (with R(-x) written -x (1 - Phi) + s phi),
 //   R(x) = x Phi(z) + s phi(z)   (a ramp blurred by the same Gaussian).
+// On the leg's side (`inside`, when the caller knows it) the linear ramp is
+// replaced by a blurred square-root ramp Q(x) = E[sqrt(max(x - s T, 0))],
+// T ~ N(0, 1) (tabulated): near its silhouette a cylinder's surface normal turns
+// by sqrt(2 d / r) over the distance d from the outline (r its apparent radius),
+// so to first order any shading, Fresnel and rim reflection included, goes
+// as sqrt(d) there, not as d. The background side keeps the linear ramp.
 // The robust loss is a Huber loss (scale `huber_scale`) on each profile's
 // residual norm |r_k|, Ceres's HuberLoss on a residual block: least squares
 // within a profile, a profile that the model does not explain (clutter)
@@ -53,18 +59,22 @@ struct StepFit {
 // s = |b| + 0.001), profile (m, a, c+, c-).
 class ProfileCost : public ceres::CostFunction {
  public:
-  ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px);
+  // inside: 0, or the side (+1: d > 0, -1: d < 0) where the leg is: its ramp c+ (or c-) is then the
+  // square-root ramp Q(x) (or Q(-x)) instead of the linear one.
+  ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px, int inside = 0);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   std::vector<double> d_, I_;
   double tau_;
+  int inside_ = 0;
 };
 
 // `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;
-// with `usable`, only the profiles whose centre (on the initial line) it accepts.
+// with `usable`, only the profiles whose centre (on the initial line) it accepts; `inside` (+1, -1) the side
+// of the initial line (along its normal (a, b)) where the cylinder is, 0 when unknown.
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& options = {},
-                                           const std::function<bool(const Vec2&)>& usable = {});
+                                           const std::function<bool(const Vec2&)>& usable = {}, int inside = 0);
 
 }  // namespace sgcal

@@ -3,9 +3,11 @@
 // parameters; and the fit recovering a known line from a synthetic image.
 #include "vision/step_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
@@ -137,6 +139,133 @@ TEST(StepFitTest, NoisyEdgeWithClutterStaysOnTheLine) {
               "stretch moves the line by at most %.4f px (%.4f px with plain least squares)\n", worst_clean, worst_shift,
               worst_shift_ls);
   EXPECT_LT(worst_shift, 0.5 * worst_shift_ls);
+}
+
+// The square-root ramp on the leg's side (inside = +-1): the value at the edge
+// is E[sqrt(max(-T, 0))] = 2^(-1/4) Gamma(3/4) / sqrt(2 pi) for a unit blur,
+// elsewhere E[sqrt(max(x - T, 0))] by quadrature, and the analytic Jacobians
+// match central differences at seeded random parameters.
+TEST(StepFitTest, SquareRootRampValuesAndDerivatives) {
+  auto residual = [](const std::vector<double>& d, int inside, double e, double s, const double* p) {
+    const ProfileCost cost(d, std::vector<double>(d.size(), 0.0), 0.0, inside);
+    double line[2] = {e, 0.0}, blur[1] = {s - 1e-3};
+    const double* params[3] = {line, blur, p};
+    std::vector<double> r(d.size());
+    EXPECT_TRUE(cost.Evaluate(params, r.data(), nullptr));
+    return r;
+  };
+  const double ramp_only_pos[4] = {0.0, 0.0, 1.0, 0.0}, ramp_only_neg[4] = {0.0, 0.0, 0.0, 1.0};
+  const double g0 = std::pow(2.0, -0.25) * std::tgamma(0.75) / std::sqrt(2.0 * M_PI);
+  EXPECT_NEAR(residual({0.0}, +1, 0.0, 1.0, ramp_only_pos)[0], g0, 1e-7);
+  EXPECT_NEAR(residual({0.0}, -1, 0.0, 1.0, ramp_only_neg)[0], g0, 1e-7);
+  EXPECT_NEAR(residual({0.0}, +1, 0.0, 0.64, ramp_only_pos)[0], 0.8 * g0, 1e-7);  // sqrt(s) g(x / s)
+  // Against E[sqrt(max(x - T, 0))] by direct quadrature (the table below 16, the asymptotic series beyond).
+  for (double x : {-1.5, 3.0, 6.0, 12.0, 15.99, 16.01, 30.0}) {
+    double expected = 0.0;
+    const double dt = 1e-5;
+    for (double t = -12.0; t < std::min(x, 12.0); t += dt)
+      expected += std::sqrt(x - t) * 0.3989422804014327 * std::exp(-0.5 * t * t) * dt;
+    EXPECT_NEAR(residual({x}, +1, 0.0, 1.0, ramp_only_pos)[0], expected, 2e-6) << x;
+  }
+  EXPECT_NEAR(residual({-6.0}, +1, 0.0, 1.0, ramp_only_pos)[0], 0.0, 1e-8);  // nothing on the background side
+  EXPECT_NEAR(residual({6.0}, -1, 0.0, 1.0, ramp_only_neg)[0], 0.0, 1e-8);
+
+  std::vector<double> d;
+  for (double x = -4.0; x <= 4.0 + 1e-9; x += 0.5) d.push_back(x);
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    Rng rng(seed, 9);
+    std::vector<double> I(d.size());
+    for (double& v : I) v = rng.Uniform(0.0, 255.0);
+    const int inside = seed % 2 ? 1 : -1;
+    const double tau = rng.Uniform(-60.0, 60.0);
+    double x[7] = {rng.Uniform(-2.0, 2.0), rng.Uniform(-0.2, 0.2), rng.Uniform(0.3, 2.0),
+                   rng.Uniform(0, 200),     rng.Uniform(-80, 80),  rng.Uniform(-10, 10), rng.Uniform(-10, 10)};
+    const ProfileCost cost(d, I, tau, inside);
+    auto eval = [&](const double* v, double* r, double** jac) {
+      const double* params[3] = {v, v + 2, v + 3};
+      return cost.Evaluate(params, r, jac);
+    };
+    std::vector<double> r(d.size()), j0(2 * d.size()), j1(d.size()), j2(4 * d.size());
+    double* jac[3] = {j0.data(), j1.data(), j2.data()};
+    ASSERT_TRUE(eval(x, r.data(), jac));
+    for (int k = 0; k < 7; ++k) {
+      double hi[7], lo[7];
+      std::copy(x, x + 7, hi);
+      std::copy(x, x + 7, lo);
+      const double h = 1e-6 * (1.0 + std::abs(x[k]));
+      hi[k] += h;
+      lo[k] -= h;
+      std::vector<double> rh(d.size()), rl(d.size());
+      ASSERT_TRUE(eval(hi, rh.data(), nullptr));
+      ASSERT_TRUE(eval(lo, rl.data(), nullptr));
+      for (size_t j = 0; j < d.size(); ++j) {
+        const double numeric = (rh[j] - rl[j]) / (2.0 * h);
+        const double analytic = k < 2 ? j0[2 * j + static_cast<size_t>(k)] : k == 2 ? j1[j] : j2[4 * j + static_cast<size_t>(k - 3)];
+        EXPECT_NEAR(analytic, numeric, 1e-5 * (1.0 + std::abs(numeric))) << "seed " << seed << " unknown " << k;
+      }
+    }
+  }
+}
+
+// The edge of a cylinder's image: inside, a shading that depends on the
+// normal, I = 40 + 90 mu - 30 mu^2 with mu = n.v = sqrt(2 y / r - (y / r)^2)
+// (y px from the silhouette, r = 12 px), on a flat background of 120 (the
+// leg darker than its surround at the rim, brighter in the middle, as metal
+// legs are), blurred by a Gaussian (sigma 0.7 px) and sampled at pixel
+// centres, without noise. Told which side the leg is on, the fit with the
+// square-root ramp has half the bias of the linear ramps (measured 0.062 vs
+// 0.134 px): the leading sqrt(y) of mu is modelled, its next term (mu^2, linear
+// in y) no longer, as the leg's side has no linear ramp then.
+TEST(StepFitTest, CylinderEdgeIsFoundWithTheSquareRootRamp) {
+  const double r = 12.0, sigma = 0.7;
+  auto sharp = [r](double y) {  // y > 0 inside the leg
+    if (y <= 0.0) return 120.0;
+    if (y >= r) y = r;
+    const double mu = std::sqrt(2.0 * y / r - (y / r) * (y / r));
+    return 40.0 + 90.0 * mu - 30.0 * mu * mu;
+  };
+  auto blurred = [&](double y) {  // Gaussian convolution by quadrature
+    double sum = 0.0, wsum = 0.0;
+    for (double t = -5.0 * sigma; t <= 5.0 * sigma; t += 0.002) {
+      const double w = std::exp(-0.5 * t * t / (sigma * sigma));
+      sum += w * sharp(y - t);
+      wsum += w;
+    }
+    return sum / wsum;
+  };
+  std::vector<double> table;  // the blurred profile every 0.01 px over [-20, 20]
+  for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.01) table.push_back(blurred(y));
+  for (const double angle : {0.2, -0.45}) {
+    const Vec2 c(100.3, 80.6);
+    // Line normal n along +y into the leg: the leg at l(x) > 0.
+    const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
+    cv::Mat img(160, 200, CV_32F);
+    for (int v = 0; v < img.rows; ++v)
+      for (int u = 0; u < img.cols; ++u) {
+        const double y = std::clamp(truth.x() * u + truth.y() * v + truth.z(), -19.99, 19.99);
+        const double f = (y + 20.0) / 0.01;
+        const auto i = static_cast<size_t>(f);
+        img.at<float>(v, u) = static_cast<float>(table[i] + (f - static_cast<double>(i)) * (table[i + 1] - table[i]));
+      }
+    const Vec2 t(-truth.y(), truth.x());
+    const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() + 0.4);
+    auto offset = [&](const std::optional<StepFit>& fit) {
+      EXPECT_TRUE(fit.has_value());
+      if (!fit) return 1e9;
+      double worst = 0.0;
+      for (const double s : {-40.0, 0.0, 40.0}) {
+        const Vec2 n(fit->line.x(), fit->line.y());
+        const Vec2 q = c + s * t - (n.dot(c + s * t) + fit->line.z()) * n;
+        worst = std::max(worst, std::abs(truth.x() * q.x() + truth.y() * q.y() + truth.z()));
+      }
+      return worst;
+    };
+    const double with_sqrt = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, +1));
+    const double linear = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t));
+    std::printf("angle %.2f: square-root ramp %.4f px, linear ramps %.4f px from the silhouette\n", angle, with_sqrt,
+                linear);
+    EXPECT_LT(with_sqrt, 0.5 * linear);
+  }
 }
 
 }  // namespace
