@@ -23,6 +23,7 @@ struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
   bool model_free = false, force = false, fixed_edges = false, step_curvature = false;
   int threads = 2;
+  double model_error_scale = 3.0;
 };
 
 void RunDetect(const DetectArgs& a) {
@@ -31,6 +32,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.model_free = a.model_free;
   o.detector.edges.adaptive = !a.fixed_edges;
   o.detector.step_curvature = a.step_curvature;
+  o.detector.model_error_scale = a.model_error_scale;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -88,6 +90,11 @@ void AddDetectCommand(CLI::App& app) {
   cmd->add_flag("--fixed-edges", a->fixed_edges,
                 "Fixed edge thresholds (5 / 15 grey levels per px) instead of 3 / 8 x the image's gradient noise: "
                 "fewer dim legs found, those found slightly more accurate (docs/vision.md)");
+  cmd->add_option("--model-error-scale", a->model_error_scale,
+                  "Model detector: the reported outline offset sigma adds this many times the profiles' misfit "
+                  "(residual beyond the image noise) over the edge slope to the edge points' scatter (default 3; "
+                  "0: the scatter alone; docs/vision.md)")
+      ->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--step-curvature", a->step_curvature,
                 "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "
                 "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "

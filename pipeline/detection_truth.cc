@@ -51,16 +51,19 @@ json DetectionTruthSummary::ToJson() const {
           {"offset_rms_px", offset_rms_px},
           {"offset_median_px", offset_median_px},
           {"offset_max_px", offset_max_px},
-          {"offset_mean_outward_px", offset_mean_outward_px}};
+          {"offset_mean_outward_px", offset_mean_outward_px},
+          {"sigma_offset_rms_px", sigma_offset_rms_px},
+          {"sigma_offset_median_px", sigma_offset_median_px}};
 }
 
 std::string DetectionTruthSummary::BriefReport() const {
   return fmt::format("against the truth: recall {}/{} ({:.2f} %) of fully visible legs with contrast >= 5x noise, "
                      "{}/{} of visible legs; {} reported ok on occluded legs, {} on legs out of view; outline "
-                     "offset RMS {:.4f} px (median {:.4f}, max {:.3f}, mean outward {:+.4f}, {} samples)",
+                     "offset RMS {:.4f} px (median {:.4f}, max {:.3f}, mean outward {:+.4f}, {} samples); the "
+                     "detector's sigma_offset RMS {:.4f} px (median {:.4f})",
                      strong_found, strong, 100.0 * recall_strong(), visible_found, visible, ok_on_occluded,
                      ok_on_out_of_view, offset_rms_px, offset_median_px, offset_max_px, offset_mean_outward_px,
-                     offset_samples);
+                     offset_samples, sigma_offset_rms_px, sigma_offset_median_px);
 }
 
 DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set) {
@@ -68,7 +71,8 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
   std::map<std::string, const DatasetEntry*> entries;
   for (const DatasetEntry& e : dataset.frames) entries[e.id] = &e;
   std::vector<double> offsets;
-  double offset2 = 0.0, outward_sum = 0.0;
+  double offset2 = 0.0, outward_sum = 0.0, sigma2 = 0.0;
+  std::vector<double> sigmas;  // the detector's sigma_offset_px of the line each offset sample measures
   for (const FrameObservation& f : set.frames) {
     const auto it = entries.find(f.id);
     if (it == entries.end() || !it->second->frame_is_truth) continue;
@@ -117,9 +121,16 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
             // The detected line's distance to the true outline's point (orientation-free).
             double best = 1e9;
             const Eigen::Vector3d* nearest = nullptr;
-            for (const Eigen::Vector3d& l : o.lines_px) {
+            size_t nearest_index = 0;
+            for (size_t li = 0; li < o.lines_px.size(); ++li) {
+              const Eigen::Vector3d& l = o.lines_px[li];
               const double d = std::abs(l.x() * p.x() + l.y() * p.y() + l.z());
-              if (d < best) best = d, nearest = &l;
+              if (d < best) best = d, nearest = &l, nearest_index = li;
+            }
+            if (o.measured) {
+              const double sigma = (*o.measured)[nearest_index].sigma_offset_px;
+              sigmas.push_back(sigma);
+              sigma2 += sigma * sigma;
             }
             offsets.push_back(best);
             offset2 += best * best;
@@ -156,6 +167,10 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
     s.offset_max_px = *std::max_element(offsets.begin(), offsets.end());
     s.offset_median_px = Median(offsets);
     s.offset_mean_outward_px = outward_sum / static_cast<double>(offsets.size());
+  }
+  if (!sigmas.empty()) {
+    s.sigma_offset_rms_px = std::sqrt(sigma2 / static_cast<double>(sigmas.size()));
+    s.sigma_offset_median_px = Median(sigmas);
   }
   return s;
 }

@@ -34,6 +34,8 @@ struct DetectionTruthSummary {
   int offset_samples = 0;
   double offset_rms_px = 0.0, offset_median_px = 0.0, offset_max_px = 0.0;
   double offset_mean_outward_px = 0.0;  // signed mean: > 0 when the detected legs are wider than the truth
+  // The uncertainty the detector reported for the same samples' lines (line_uncertainty.sigma_offset_px).
+  double sigma_offset_rms_px = 0.0, sigma_offset_median_px = 0.0;
   std::map<std::string, int> strong_missed;  // detector's status (reason) -> count
   double recall_strong() const { return strong ? static_cast<double>(strong_found) / strong : 1.0; }
   nlohmann::json ToJson() const;

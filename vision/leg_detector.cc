@@ -364,8 +364,18 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
                            : f.line.x() * other.x() + f.line.y() * other.y() + f.line.z() > 0.0 ? 1 : -1;
         if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
                                                   clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
-                                                  inside))
+                                                  inside)) {
           f.line = step->line;
+          // What the profiles' model does not explain (their residual beyond the image noise), as an
+          // offset: misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
+          const double noise = edge_stats.image_noise;
+          const double misfit = std::sqrt(std::max(0.0, step->rms_grey * step->rms_grey - noise * noise));
+          const double slope = step->jump_grey * 0.3989422804014327 / std::max(step->blur_px, 0.3);
+          if (o.model_error_scale > 0.0 && slope > 0.0) {
+            f.sigma_offset_px = std::hypot(f.sigma_offset_px, o.model_error_scale * misfit / slope);
+            f.covariance(1, 1) = f.sigma_offset_px * f.sigma_offset_px;
+          }
+        }
       }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
       const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);

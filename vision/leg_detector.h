@@ -58,6 +58,10 @@ struct DetectorOptions {
   // outward bias of +0.006..+0.012 px and leaves ml's dX where it was (mean 0.205 vs 0.198 mm); on Cycles
   // images it helps a little (bias -0.114 vs -0.139 px; docs/vision.md).
   bool step_curvature = false;
+  // kModelStep: the outline offset's standard deviation also holds the error the step model cannot see,
+  // model_error_scale x (the profiles' residual RMS beyond the image noise) / (the fitted edge's slope),
+  // added in quadrature to the edge points' scatter. 0: the scatter alone.
+  double model_error_scale = 3.0;
   // Clearance (scenes/outline_visibility.h): the prediction marks where another part of the model hides or
   // crowds each outline within band_px + clearance_margin_px (the margin for the a priori model's error);
   // only edge points at clear samples are used. A line that is not hidden over at least

@@ -298,6 +298,7 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   fit.line = Eigen::Vector3d(n.x(), n.y(), -n.dot(p));
   fit.blur_px = std::abs(blur[0]);
   fit.profiles = static_cast<int>(samples.size());
+  for (const auto& pk : profiles) fit.jump_grey += 2.0 * std::abs(pk[1]) / static_cast<double>(profiles.size());
   fit.rms_grey = std::sqrt(2.0 * cost / static_cast<double>(samples.size() * offsets.size()));
   return fit;
 }

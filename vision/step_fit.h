@@ -51,6 +51,7 @@ struct StepFit {
   Eigen::Vector3d line;  // refined (a, b, c), same orientation as the initial one
   double blur_px = 0.0;
   double rms_grey = 0.0;
+  double jump_grey = 0.0;  // mean |2 a_k|: the step's height across the edge
   int profiles = 0;
 };
 

@@ -184,13 +184,20 @@ namespace {
 struct OffsetStats {
   int lines = 0;
   double offset2 = 0.0;
+  std::vector<double> z;  // |offset| / the detector's sigma_offset_px of that line
   double rms() const { return lines ? std::sqrt(offset2 / lines) : 0.0; }
+  double median_z() const {
+    std::vector<double> v = z;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  }
 };
 
 // Photoreal, noisy images of camera 1 at three poses, through a lens without
 // and with distortion (k1 = -0.08, k2 = 0.01, as a real 6 mm lens): the model
 // detector's outlines against the analytic ideal lines.
-OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::kModelStep) {
+OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::kModelStep,
+                             double model_error_scale = DetectorOptions{}.model_error_scale) {
   Scene scene = DefaultScene();
   Camera& cam = scene.cameras[0];
   if (distorted) cam.intrinsics.distortion = {-0.08, 0.01, 0.0, 0.0, 0.0};
@@ -222,6 +229,7 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
     }
     DetectorOptions o;
     o.kind = kind;
+    o.model_error_scale = model_error_scale;
     for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
       if (obs.status != LegStatus::kOk) continue;
       const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
@@ -231,6 +239,7 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
           const Vec2 p = t.image.segments_px[i][0] + f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
           const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
           s.offset2 += offset * offset;
+          s.z.push_back(std::abs(offset) / obs.lines[i].sigma_offset_px);
           ++s.lines;
         }
       }
@@ -254,6 +263,24 @@ TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
   EXPECT_LE(lens.rms(), 1.2 * pinhole.rms());
 }
 
+
+// The reported outline sigma against the actual error (issue 15): the edge
+// points' scatter alone claims too little (median |offset| / sigma 1.3 on the
+// default run's images, 4.6 on Cycles'); adding the step model's misfit over
+// the edge slope (model_error_scale 3) brings the median toward that of a
+// standard normal, 0.674 (0.83 on the default run, 1.6 on Cycles; docs/vision.md;
+// on this test's 16-spp frames measured 1.71 -> 1.30).
+TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
+  const OffsetStats scatter_only = PhotorealOffsets(false, DetectorKind::kModelStep, 0.0);
+  const OffsetStats with_model = PhotorealOffsets(false);
+  std::printf("[ figures  ] model detector, camera 1, 3 poses: median |offset| / sigma_offset %.2f with the edge "
+              "scatter alone, %.2f with the model error (a standard normal: 0.674)\n",
+              scatter_only.median_z(), with_model.median_z());
+  ASSERT_EQ(scatter_only.lines, with_model.lines);  // the same lines: only the sigmas differ
+  EXPECT_NEAR(scatter_only.rms(), with_model.rms(), 1e-12);
+  EXPECT_LT(std::abs(with_model.median_z() - 0.674), std::abs(scatter_only.median_z() - 0.674));
+  EXPECT_GT(with_model.median_z(), 0.4);  // not inflated beyond the actual error
+}
 
 // Seeded varied scenes (scenes/random_scene.h, lens distortion removed: the
 // occlusion logic does not depend on it), flat renders: with the prediction's
