@@ -1,7 +1,7 @@
 """Re-render an sgcal dataset's frames in Blender Cycles, with exactly its geometry and camera.
 
     blender -b --factory-startup -P scripts/blender/render_dataset.py -- \
-        --dataset DIR --out DIR_CYCLES [--samples 32] [--noise-dn 1] [--seed 1] [--frames N]
+        --dataset DIR --out DIR_CYCLES [--samples 32] [--noise-dn 1] [--seed 1] [--frames N] [--shot S] [--flat]
 
 A second renderer as a checking tool (never a dependency of sgcal's build or
 tests): the images of `--dataset` (an `sgcal render` or `sgcal run` dataset)
@@ -73,6 +73,7 @@ def parse_args():
     p.add_argument("--noise-dn", type=float, default=1.0, help="Gaussian image noise, DN (default 1)")
     p.add_argument("--seed", type=int, default=1, help="seed of Cycles and of the noise (default 1)")
     p.add_argument("--frames", type=int, default=0, help="render only the first N frames (default all)")
+    p.add_argument("--shot", type=int, default=None, help="render only the frames of this shot_index (default all)")
     p.add_argument("--threads", type=int, default=0, help="Cycles threads (default 0: all cores)")
     p.add_argument("--flat", action="store_true",
                    help="geometry check: the observed leg bodies emit 1, everything else 0, no lights, sensor or noise; "
@@ -378,7 +379,9 @@ def main():
     platform = Platform(scene.get("platform", {}), scene_path)
     materials = scene.get("materials", {})
     sensor = scene.get("sensor", {})
-    frames = manifest["frames"][: a.frames or None]
+    frames = [f for f in manifest["frames"] if a.shot is None or f.get("shot_index") == a.shot][: a.frames or None]
+    if not frames:
+        fail("%s: no frame to render (--shot %s, --frames %d)" % (manifest_path, a.shot, a.frames))
 
     # The copy: manifest (the frames rendered), scene, truth; images below.
     os.makedirs(a.out, exist_ok=True)
