@@ -53,6 +53,8 @@ std::string DetectorOptions::Validate() const {
   if (!(end_margin_px >= 0.0)) return fmt::format("end_margin_px: expected >= 0, got {}", end_margin_px);
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
+  if (!(model_error_scale >= 0.0 && model_error_scale <= 1000.0))
+    return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
   if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
   if (!(min_clear_fraction >= 0.0 && min_clear_fraction <= 1.0))
     return fmt::format("min_clear_fraction: expected in [0, 1], got {}", min_clear_fraction);
@@ -359,6 +361,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
         const auto& clearance = leg.clearance[i];
         const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
+        // The leg's side of the line (the other outline's), for the optional square-root ramp.
         const Vec2 other = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
         const int inside = !o.step_curvature ? 0
                            : f.line.x() * other.x() + f.line.y() * other.y() + f.line.z() > 0.0 ? 1 : -1;
