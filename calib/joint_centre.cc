@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/SVD>
+#include <boost/math/distributions/chi_squared.hpp>
 #include <fmt/format.h>
 
 #include "scenes/errors.h"
@@ -41,11 +42,33 @@ Solve SolveCentre(const std::vector<const AxisMeasurement*>& axes, int leg) {
 
 }  // namespace
 
+std::vector<JointClearanceTest> TestJointClearance(const std::vector<JointCentreFit>& fits, double alpha) {
+  SGCAL_CHECK(alpha > 0.0 && alpha < 1.0, "clearance alpha in (0, 1)");
+  std::vector<JointClearanceTest> out;
+  for (int leg = 1; leg <= 6; ++leg) {
+    JointClearanceTest t;
+    t.leg = leg;
+    for (const JointCentreFit& f : fits)
+      if (f.leg == leg && f.dof > 0) {
+        ++t.placements;
+        t.chi2 += f.chi2;
+        t.dof += f.dof;
+      }
+    if (t.placements == 0) continue;
+    t.p_value = boost::math::cdf(boost::math::complement(boost::math::chi_squared(t.dof), t.chi2));
+    t.clearance = t.p_value < alpha;
+    out.push_back(t);
+  }
+  return out;
+}
+
 std::string JointCentreOptions::Validate() const {
   if (!(outlier_threshold >= 0.0)) return fmt::format("outlier_threshold: expected >= 0, got {}", outlier_threshold);
   if (!(clearance_warn_ratio > 0.0 && clearance_fail_ratio >= clearance_warn_ratio))
     return fmt::format("clearance ratios: expected 0 < warn <= fail, got {} and {}", clearance_warn_ratio,
                        clearance_fail_ratio);
+  if (!(clearance_alpha > 0.0 && clearance_alpha < 1.0))
+    return fmt::format("clearance_alpha: expected in (0, 1), got {}", clearance_alpha);
   return "";
 }
 
@@ -129,6 +152,8 @@ JointCentreFit FitJointCentre(int leg, const std::vector<AxisMeasurement>& axes,
     fit.verdict = fit.noise_ratio <= options.clearance_warn_ratio   ? ClearanceVerdict::kNoClearance
                   : fit.noise_ratio <= options.clearance_fail_ratio ? ClearanceVerdict::kPossibleClearance
                                                                      : ClearanceVerdict::kClearance;
+    for (size_t i = 0; i < d.size(); ++i) fit.chi2 += d[i] * d[i] / (0.5 * var[i]);
+    fit.dof = std::max(1, 2 * static_cast<int>(d.size()) - 3);
   } else {
     fit.verdict = ClearanceVerdict::kNoiseUnknown;
   }

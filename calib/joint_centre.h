@@ -33,6 +33,9 @@ struct JointCentreOptions {
   // Clearance verdict thresholds on the ratio r.
   double clearance_warn_ratio = 2.0;
   double clearance_fail_ratio = 4.0;
+  // TestJointClearance's false-alarm rate: a joint is reported with clearance when its statistic is beyond
+  // the (1 - alpha) quantile of chi^2 under the noise model.
+  double clearance_alpha = 0.05;
   std::string Validate() const;
 };
 
@@ -52,7 +55,27 @@ struct JointCentreFit {
   double noise_ratio = 0.0;         // r above; 0 when no covariance
   double condition = 0.0;           // sigma_max / sigma_min of the stacked matrix
   ClearanceVerdict verdict = ClearanceVerdict::kNoiseUnknown;
+  // sum_k d_k^2 / (trace S_k / 2): chi^2 on 2T - 3 degrees of freedom without clearance (each d_k is a
+  // 2-D normal of covariance S_k, taken isotropic; 3 for the fitted centre); 0 and 0 without covariances.
+  double chi2 = 0.0;
+  int dof = 0;
 };
+
+// The joint-clearance test of one base joint A_j over every placement that fits it (eq. 6): the sum of
+// the fits' chi2 against chi^2 on the sum of their dof. A joint that moves from pose to pose by more
+// than the axis noise can hide makes it large; p_value < alpha reports clearance (a false alarm with
+// probability alpha when there is none and the noise model holds).
+struct JointClearanceTest {
+  int leg = 0;          // 1..6
+  int placements = 0;   // fits combined
+  double chi2 = 0.0;
+  int dof = 0;
+  double p_value = 1.0;
+  bool clearance = false;
+};
+
+// One test per leg with at least one fit that has covariances; nothing for the others.
+std::vector<JointClearanceTest> TestJointClearance(const std::vector<JointCentreFit>& fits, double alpha);
 
 // `axes[k]` with `pose_indices[k]` (for reporting). Needs at least 2 poses
 // with non-parallel axes; throws RunError when the system is singular.

@@ -39,8 +39,17 @@ std::string CalibrationSummary::BriefReport() const {
                      offsets.rms_m * 1e6, effector.rms_m * 1e6, seconds);
 }
 
+std::string CalibrationSummary::ClearanceReport() const {
+  if (clearance.empty()) return "";
+  std::string s = "  joint clearance (eq. 6 distances against the axis noise, chi^2 test):";
+  for (const JointClearanceTest& t : clearance)
+    s += fmt::format(" A{} p={:.3g}{}", t.leg, t.p_value, t.clearance ? " CLEARANCE" : "");
+  return s + "\n";
+}
+
 std::string CalibrationSummary::FullReport() const {
   std::string s = BriefReport() + "\n";
+  s += ClearanceReport();
   if (ml) {
     s += "  " + ml->solve.FullReport();
     s += fmt::format("  weighting: {} leg observations whitened by their covariance (variance factor {:.3f}), the rest "
@@ -77,6 +86,42 @@ std::string CalibrationSummary::FullReport() const {
   return s;
 }
 
+namespace {
+
+// Eq. 6 for every leg of one placement seen at min_poses_per_leg poses or more (the others listed as left out).
+PlacementReport FitPlacementJoints(const PlacementMeasurements& pm, const CalibrationOptions& options) {
+  PlacementReport rep;
+  rep.placement = pm.placement;
+  rep.camera = pm.camera;
+  rep.poses = static_cast<int>(pm.poses.size());
+  for (int j = 1; j <= 6; ++j) {
+    std::vector<AxisMeasurement> axes;
+    std::vector<int> idx;
+    for (const PoseMeasurement& p : pm.poses)
+      if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+        axes.push_back(*m);
+        idx.push_back(p.pose_index);
+      }
+    if (axes.empty()) continue;
+    if (static_cast<int>(axes.size()) < options.min_poses_per_leg) {
+      rep.legs_left_out.push_back(j);
+      continue;
+    }
+    rep.joints.push_back(FitJointCentre(j, axes, idx, options.joint_centre));
+    rep.legs.push_back(j);
+  }
+  return rep;
+}
+
+std::vector<JointClearanceTest> ClearanceOf(const std::vector<PlacementReport>& placements,
+                                            const CalibrationOptions& options) {
+  std::vector<JointCentreFit> fits;
+  for (const PlacementReport& p : placements) fits.insert(fits.end(), p.joints.begin(), p.joints.end());
+  return TestJointClearance(fits, options.joint_centre.clearance_alpha);
+}
+
+}  // namespace
+
 CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                                   const CalibrationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -90,35 +135,18 @@ CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& meas
   std::vector<OffsetPlacementData> offset_data;
   std::vector<PairDistance> base_distances;
   for (const PlacementMeasurements& pm : measurements) {
-    PlacementReport rep;
-    rep.placement = pm.placement;
-    rep.camera = pm.camera;
-    rep.poses = static_cast<int>(pm.poses.size());
+    PlacementReport rep = FitPlacementJoints(pm, options);
     OffsetPlacementData od;
     od.placement = pm.placement;
     od.poses = pm.poses;
-    for (int j = 1; j <= 6; ++j) {
-      std::vector<AxisMeasurement> axes;
-      std::vector<int> idx;
-      for (const PoseMeasurement& p : pm.poses)
-        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
-          axes.push_back(*m);
-          idx.push_back(p.pose_index);
-        }
-      if (axes.empty()) continue;
-      if (static_cast<int>(axes.size()) < options.min_poses_per_leg) {
-        rep.legs_left_out.push_back(j);
-        for (PoseMeasurement& p : od.poses) p.legs[static_cast<size_t>(j - 1)].reset();
-        continue;
-      }
-      JointCentreFit fit = FitJointCentre(j, axes, idx, options.joint_centre);
-      // Outlier poses are left out of eq. 10-11 too.
+    // Legs seen too rarely, and each joint's outlier poses, are left out of eq. 10-11 too.
+    for (int j : rep.legs_left_out)
+      for (PoseMeasurement& p : od.poses) p.legs[static_cast<size_t>(j - 1)].reset();
+    for (const JointCentreFit& fit : rep.joints) {
       for (int k : fit.outlier_poses)
         for (PoseMeasurement& p : od.poses)
-          if (p.pose_index == k) p.legs[static_cast<size_t>(j - 1)].reset();
-      od.A_camera[static_cast<size_t>(j - 1)] = fit.centre;
-      rep.legs.push_back(j);
-      rep.joints.push_back(std::move(fit));
+          if (p.pose_index == k) p.legs[static_cast<size_t>(fit.leg - 1)].reset();
+      od.A_camera[static_cast<size_t>(fit.leg - 1)] = fit.centre;
     }
     for (size_t a = 0; a < rep.joints.size(); ++a)
       for (size_t b = a + 1; b < rep.joints.size(); ++b)
@@ -127,6 +155,7 @@ CalibrationSummary CalibratePaper(const std::vector<PlacementMeasurements>& meas
     out.placements.push_back(std::move(rep));
     offset_data.push_back(std::move(od));
   }
+  out.clearance = ClearanceOf(out.placements, options);
 
   // Step 2: base joints (eq. 7-9); the camera-frame centres settle the handedness.
   std::vector<JointView> base_views;
@@ -164,6 +193,14 @@ CalibrationSummary Calibrate(const std::vector<PlacementMeasurements>& measureme
   out.initial = ParametersFromPlatform(a_priori);
   out.ml = CalibrateBundleAdjustment(measurements, a_priori, options.ml);
   out.identified = out.ml->identified;
+  // The joint-clearance test is one of the data, whatever the method: eq. 6's fits, for it alone.
+  try {
+    for (const PlacementMeasurements& pm : measurements) out.placements.push_back(FitPlacementJoints(pm, options));
+    out.clearance = ClearanceOf(out.placements, options);
+  } catch (const RunError&) {  // parallel axes: no test
+    out.placements.clear();
+    out.clearance.clear();
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -206,7 +243,9 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
                         {"expected_rms_m", f.expected_rms_m},
                         {"noise_ratio", f.noise_ratio},
                         {"condition", f.condition},
-                        {"verdict", ToString(f.verdict)}});
+                        {"verdict", ToString(f.verdict)},
+                        {"chi2", f.chi2},
+                        {"dof", f.dof}});
     placements.push_back({{"placement", p.placement},
                           {"camera", p.camera},
                           {"poses", p.poses},
@@ -223,7 +262,12 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
                      {"steps", s.ml ? json{{"ml", StepJson(s.ml->solve)}}
                                     : json{{"base", StepJson(s.base)}, {"offsets", StepJson(s.offsets)}, {"effector", StepJson(s.effector)}}},
                      {"placements", placements}};
+  json clearance = json::array();
+  for (const JointClearanceTest& t : s.clearance)
+    clearance.push_back({{"leg", t.leg}, {"placements", t.placements}, {"chi2", t.chi2}, {"dof", t.dof},
+                         {"p_value", t.p_value}, {"clearance", t.clearance}});
   json out = root;
+  out["joint_clearance"] = clearance;
   if (s.ml) {
     json stds = json::object();
     for (int i = 0; i < kNumParameters; ++i) stds[ParameterNames()[static_cast<size_t>(i)]] = s.ml->std_m[static_cast<size_t>(i)];

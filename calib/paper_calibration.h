@@ -63,9 +63,13 @@ struct CalibrationSummary {
   IdentificationParameters initial;     // a priori
   IdentificationParameters identified;
   std::optional<BundleAdjustmentSummary> ml;  // method "ml"
+  // The joint-clearance test of every base joint (calib/joint_centre.h), from eq. 6's fits: for method ml
+  // too, whose `placements` then hold those fits alone.
+  std::vector<JointClearanceTest> clearance;
   double seconds = 0.0;
   std::string BriefReport() const;
   std::string FullReport() const;
+  std::string ClearanceReport() const;  // one line, empty without a test
 };
 
 // InputError when the data cannot satisfy the identifiability conditions

@@ -24,6 +24,7 @@ constexpr std::uint64_t kPoseStream = 0x5150'0002;
 constexpr std::uint64_t kAxisNoiseStream = 0x5150'0003;
 constexpr std::uint64_t kEncoderStream = 0x5150'0004;
 constexpr std::uint64_t kAccuracyStream = 0x5150'0005;
+constexpr std::uint64_t kClearanceStream = 0x5150'0006;
 
 std::uint64_t TrialSeed(std::uint64_t seed, std::uint64_t stream, int trial) {
   return CounterHash(seed, stream, static_cast<std::uint64_t>(trial));
@@ -47,6 +48,8 @@ std::string SimulationOptions::Validate() const {
   if (trials < 1 || trials > 100000) return fmt::format("trials: expected 1..100000, got {}", trials);
   if (shots < 1 || shots > 1000) return fmt::format("shots: expected 1..1000, got {}", shots);
   if (!(encoder_noise_m >= 0.0)) return fmt::format("encoder noise: expected >= 0 m, got {}", encoder_noise_m);
+  if (!(joint_clearance_m >= 0.0 && joint_clearance_m < 0.01))
+    return fmt::format("joint clearance: expected in [0, 0.01) m, got {}", joint_clearance_m);
   if (accuracy_poses < 1) return fmt::format("accuracy poses: expected >= 1, got {}", accuracy_poses);
   if (threads < 1 || threads > 256) return fmt::format("threads: expected 1..256, got {}", threads);
   const double vals[] = {noise.psi, noise.theta, noise.x_mls_m, noise.z_mls_m, noise.x_msvd_m, noise.y_msvd_m, noise.z_msvd_m};
@@ -130,7 +133,8 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, double leg_l
 // Every placement, pose and shot of the trial: encoder readings with uniform
 // noise, each observed leg through NoisyAxis.
 ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& o,
-                                  Rng& axis_rng, Rng& enc_rng, bool noisy = true) {
+                                  Rng& axis_rng, Rng& enc_rng, bool noisy = true,
+                                  const std::vector<std::array<Vec3, 12>>* clearance = nullptr) {
   const Platform& truth = scene.platform;
   const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
   const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
@@ -140,7 +144,18 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
     const Camera& cam = scene.cameras[c];
     const Iso3 T_camera_base = cam.T_camera_base();
     for (size_t k = 0; k < poses.size(); ++k) {
-      const LegState legs = InverseKinematics(truth, poses[k]);
+      LegState legs = InverseKinematics(truth, poses[k]);
+      PerLeg<Vec3> A_base;
+      for (int j = 0; j < 6; ++j) A_base[static_cast<size_t>(j)] = truth.A_in_base(j);
+      if (clearance) {  // the displaced joint centres of this pose (A_j: offset j, B_j: offset 6 + j)
+        for (size_t j = 0; j < 6; ++j) {
+          A_base[j] += (*clearance)[k][j];
+          const Vec3 B = poses[k] * truth.B_in_effector(static_cast<int>(j)) + (*clearance)[k][6 + j];
+          legs.length_m[j] = (B - A_base[j]).norm();
+          legs.u_in_base[j] = (B - A_base[j]) / legs.length_m[j];
+          legs.encoder_m[j] = legs.length_m[j] - truth.q0_m(static_cast<int>(j));
+        }
+      }
       for (int shot = 0; shot < o.shots; ++shot) {
         FrameObservation f;
         f.id = fmt::format("{}_p{:03d}_s{}", cam.name, k, shot);
@@ -153,7 +168,7 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
               legs.encoder_m[j] + (noisy ? enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m) : 0.0);
         for (int leg : cam.observed_legs) {
           const size_t j = static_cast<size_t>(leg - 1);
-          f.legs.push_back(NoisyAxis(leg, T_camera_base * truth.A_in_base(leg - 1),
+          f.legs.push_back(NoisyAxis(leg, T_camera_base * A_base[j],
                                      T_camera_base.linear() * legs.u_in_base[j], legs.length_m[j], cam,
                                      truth.leg().radius_m, s_psi,
                                      s_theta, o, axis_rng, noisy));
@@ -183,7 +198,21 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     const std::vector<Iso3> poses = ResolvePosePlan(truth, scene.pose_plan, TrialSeed(seed, kPoseStream, trial));
     Rng axis_rng(TrialSeed(seed, kAxisNoiseStream, trial), 0);
     Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
-    r.observations = InjectObservations(scene, poses, o, axis_rng, enc_rng);
+    std::vector<std::array<Vec3, 12>> clearance;
+    if (o.joint_clearance_m > 0.0) {
+      Rng clearance_rng(TrialSeed(seed, kClearanceStream, trial), 0);
+      for (size_t k = 0; k < poses.size(); ++k) {
+        std::array<Vec3, 12> offsets;
+        for (Vec3& v : offsets) {
+          do {  // uniform in the unit ball, by rejection
+            v = Vec3(clearance_rng.Uniform(-1.0, 1.0), clearance_rng.Uniform(-1.0, 1.0), clearance_rng.Uniform(-1.0, 1.0));
+          } while (v.squaredNorm() > 1.0);
+          v *= o.joint_clearance_m;
+        }
+        clearance.push_back(offsets);
+      }
+    }
+    r.observations = InjectObservations(scene, poses, o, axis_rng, enc_rng, true, clearance.empty() ? nullptr : &clearance);
     const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");
     // One reading's sigma of the uniform encoder noise (floored for the bound: noise-free readings still need
     // a finite weight); noise-free readings keep ml's own sigma, whose weights keep the solve well conditioned.
@@ -226,6 +255,7 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
   std::vector<TrialResult> results(static_cast<size_t>(o.trials));
   ReadingSummary s;
   s.reading = o.reading;
+  s.joint_clearance_m = o.joint_clearance_m;
   std::array<std::vector<double>, kNumParameters> gains;
   std::array<double, kNumParameters> abs_err{}, sum_err{}, sum_sq{}, sum_pred_var{}, sum_crlb_var{};
   int with_predicted = 0, with_crlb = 0;
@@ -257,6 +287,12 @@ ReadingSummary RunSimulation(const Scene& scene, std::uint64_t seed, const Simul
           if (predicted) rec.predicted_std_m = tr.calibration.ml->std_m;
           rec.crlb_std_m = tr.crlb_std_m;
           rec.accuracy_ok = tr.accuracy_ok;
+          for (const JointClearanceTest& c : tr.calibration.clearance) {
+            ++rec.clearance_tested;
+            rec.clearance_flagged += c.clearance;
+          }
+          s.clearance_tested += rec.clearance_tested;
+          s.clearance_flagged += rec.clearance_flagged;
           rec.position_error_after_m = tr.position_error_after_m;
           rec.orientation_error_after_rad = tr.orientation_error_after_rad;
           s.trials.push_back(rec);

@@ -59,6 +59,10 @@ struct SimulationOptions {
   // A detector's outline bias to inject (rad, the model of BundleAdjustmentOptions::estimate_outline_bias):
   // each outline plane sits b |X| closer to the axis at the leg's joints X, h.X = eps (R - b |X|). 0: none.
   double outline_bias_rad = 0.0;
+  // Joint clearance to inject: at each pose every joint centre (A_j and B_j) sits at its nominal place plus
+  // an offset drawn uniformly in a ball of this radius (m), independently per pose and joint; the legs'
+  // axes and lengths (so the encoder readings) follow the displaced centres. 0: none.
+  double joint_clearance_m = 0.0;
   int threads = 2;
   std::string Validate() const;
 };
@@ -97,6 +101,7 @@ struct TrialRecord {
   std::optional<std::array<double, kNumParameters>> crlb_std_m;
   double position_error_after_m = 0.0, orientation_error_after_rad = 0.0;
   bool accuracy_ok = false;
+  int clearance_tested = 0, clearance_flagged = 0;  // base joints tested and reported with clearance
 };
 
 struct ReadingSummary {
@@ -111,6 +116,9 @@ struct ReadingSummary {
   bool has_predicted_std = false;          // every ok trial predicted its standard deviations
   bool has_crlb = false;                   // every ok trial has its Cramer-Rao bound
   std::vector<TrialRecord> trials;         // in trial order
+  // The joint-clearance test (calib/joint_centre.h) over every ok trial: base joints tested, and flagged.
+  double joint_clearance_m = 0.0;          // what was injected
+  int clearance_tested = 0, clearance_flagged = 0;
 };
 
 // The observations the paper protocol makes at `poses` (every placement, every

@@ -68,6 +68,10 @@ void RunCalibrate(const CalibrateArgs& a) {
         std::printf("  placement %d, joint A%d: %s (distance RMS %.1f um, noise predicts %.1f um)%s\n", p.placement, f.leg,
                     ToString(f.verdict), f.rms_m * 1e6, f.expected_rms_m * 1e6,
                     f.outlier_poses.empty() ? "" : fmt::format(", {} outlier poses left out", f.outlier_poses.size()).c_str());
+  for (const JointClearanceTest& t : s.clearance)
+    if (t.clearance)
+      std::printf("  joint A%d: clearance (eq. 6 distances: chi2 %.1f on %d dof over %d placements, p = %.2g)\n", t.leg,
+                  t.chi2, t.dof, t.placements, t.p_value);
   std::fflush(stdout);
   if (check.verdict == SolutionVerdict::kImplausible)
     throw RunError(fmt::format("calibrate: the result is implausible (written to {} for inspection, \"verdict\": "

@@ -24,6 +24,7 @@ struct SimulateArgs {
       methods = "paper", ml_weighting = "auto";
   std::optional<std::uint64_t> seed;
   int trials = 100, threads = 2;
+  double joint_clearance_um = 0.0, clearance_alpha = 0.05;
   bool force = false;
 };
 
@@ -36,6 +37,8 @@ void RunSimulate(const SimulateArgs& a) {
   o.simulation.threads = a.threads;
   o.simulation.calibration.axis_point = ParseAxisPoint(a.axis_point);
   o.simulation.calibration.ml.weighting = *ParsePlaneWeighting(a.ml_weighting);
+  o.simulation.joint_clearance_m = a.joint_clearance_um * 1e-6;
+  o.simulation.calibration.joint_centre.clearance_alpha = a.clearance_alpha;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("simulate: " + e);
   if (!a.save_observations.empty() &&
       (PathContains(a.out, a.save_observations) || PathContains(a.save_observations, a.out)))
@@ -80,6 +83,13 @@ void AddSimulateCommand(CLI::App& app) {
                   "Method ml's plane residuals: auto (default; here the same as covariance: whitened by the injected "
                   "noise) or isotropic (one robust sigma)")
       ->check(CLI::IsMember({"auto", "covariance", "isotropic"}));
+  cmd->add_option("--joint-clearance-um", a->joint_clearance_um,
+                  "Inject joint clearance: every joint centre moves within a ball of this radius (um) from pose to "
+                  "pose (default 0); the joint-clearance test's detections are reported")
+      ->check(CLI::Range(0.0, 9999.0));
+  cmd->add_option("--clearance-alpha", a->clearance_alpha,
+                  "False-alarm rate of the joint-clearance test (default 0.05)")
+      ->check(CLI::Range(1e-9, 0.5));
   cmd->add_option("--threads", a->threads, "Trials run in parallel (default 2); results do not depend on it")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--save-observations", a->save_observations,

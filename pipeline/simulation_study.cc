@@ -34,6 +34,8 @@ json TrialJson(const TrialRecord& t) {
   j["error_m"] = PerParameter(t.error_m);
   if (t.predicted_std_m) j["predicted_std_m"] = PerParameter(*t.predicted_std_m);
   if (t.crlb_std_m) j["crlb_std_m"] = PerParameter(*t.crlb_std_m);
+  j["clearance_tested"] = t.clearance_tested;
+  j["clearance_flagged"] = t.clearance_flagged;
   if (t.accuracy_ok) {
     j["position_error_after_m"] = t.position_error_after_m;
     j["orientation_error_after_rad"] = t.orientation_error_after_rad;
@@ -71,6 +73,11 @@ json ReadingJson(const ReadingSummary& r) {
           {"trials_ok", r.trials_ok},
           {"trials_failed", r.trials_failed},
           {"accuracy_failed_trials", r.accuracy_failed},
+          {"joint_clearance",
+           {{"injected_m", r.joint_clearance_m},
+            {"joints_tested", r.clearance_tested},
+            {"joints_flagged", r.clearance_flagged},
+            {"flagged_fraction", r.clearance_tested ? static_cast<double>(r.clearance_flagged) / r.clearance_tested : 0.0}}},
           {"failures", r.failures}};  // no timings: the same seed gives the same bytes (they go to stdout)
 }
 
@@ -200,6 +207,12 @@ SimulationStudyResult RunSimulationStudy(const Scene& scene, std::uint64_t seed,
         }
         efficiency_lines.push_back(line);
       }
+      if (mi == 0 && s.clearance_tested > 0)
+        efficiency_lines.push_back(fmt::format(
+            "{:<12} joint-clearance test (eq. 6, chi^2 at alpha {:.3g}): {} of {} base joints flagged ({:.1f} %), "
+            "{:.1f} um injected", "ours, " + reading_name, o.calibration.joint_centre.clearance_alpha,
+            s.clearance_flagged, s.clearance_tested, 100.0 * s.clearance_flagged / s.clearance_tested,
+            s.joint_clearance_m * 1e6));
       if (mi == 0) {
         result.first_method.push_back(s);
       } else {

@@ -1,6 +1,7 @@
 #include "calib/paper_calibration.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -160,6 +161,45 @@ TEST(PaperCalibrationTest, JointCentreAndClearanceCheck) {
     } else {
       EXPECT_EQ(fit.verdict, ClearanceVerdict::kClearance) << fit.noise_ratio;
     }
+  }
+}
+
+// The joint-clearance test on the paper protocol (Table 1 noise read in degrees, 3 shots, 15 poses, 3
+// placements): without clearance it flags about alpha = 5 % of the base joints (20 trials x 6 joints; at
+// most 10 % allowed for the sampling of 120 tests: P(>= 12 | 5 %) = 0.02), with 300 um of clearance
+// every one; the statistic is the data's, so both methods report the same test. Measured here (seed 5):
+// 6/120 at 0, 120/120 at 300 um; `sgcal simulate --joint-clearance-um C` (seed 1, 20 trials): 4/120 at 0,
+// 3/120 at 20 um (the axis noise, ~40-90 um, hides it), 26/120 at 100 um (scripts/clearance_study.py).
+TEST(PaperCalibrationTest, JointClearanceTestHoldsItsFalseAlarmRateAndFindsClearance) {
+  const Scene scene = DefaultScene();
+  for (double clearance_m : {0.0, 300e-6}) {
+    SimulationOptions o;
+    o.joint_clearance_m = clearance_m;
+    int tested = 0, flagged = 0;
+    for (int t = 0; t < 20; ++t) {
+      o.calibration.method = CalibrationMethod::kPaper;
+      const TrialResult paper = RunTrial(scene, 5, t, o);
+      ASSERT_TRUE(paper.ok) << paper.error;
+      o.calibration.method = CalibrationMethod::kMaximumLikelihood;
+      const TrialResult ml = RunTrial(scene, 5, t, o);
+      ASSERT_TRUE(ml.ok) << ml.error;
+      ASSERT_EQ(paper.calibration.clearance.size(), 6u);
+      ASSERT_EQ(ml.calibration.clearance.size(), 6u);
+      for (size_t j = 0; j < 6; ++j) {
+        const JointClearanceTest& c = paper.calibration.clearance[j];
+        EXPECT_EQ(c.placements, 2);  // each base joint is seen from two of the three placements
+        EXPECT_EQ(c.dof, 2 * (2 * 15 - 3));
+        EXPECT_NEAR(ml.calibration.clearance[j].chi2, c.chi2, 1e-9 * c.chi2);
+        ++tested;
+        flagged += c.clearance;
+      }
+    }
+    std::printf("[ figures  ] joint clearance %.0f um: %d of %d base joints flagged\n", clearance_m * 1e6, flagged,
+                tested);
+    if (clearance_m == 0.0)
+      EXPECT_LE(flagged, tested / 10);
+    else
+      EXPECT_EQ(flagged, tested);
   }
 }
 
