@@ -23,14 +23,7 @@ import sys
 import numpy as np
 import OpenImageIO as oiio
 
-
-def bilinear(img, u, v):
-    h, w = img.shape
-    u0 = np.clip(np.floor(u).astype(int), 0, w - 2)
-    v0 = np.clip(np.floor(v).astype(int), 0, h - 2)
-    fu, fv = u - u0, v - v0
-    return ((1 - fu) * (1 - fv) * img[v0, u0] + fu * (1 - fv) * img[v0, u0 + 1] +
-            (1 - fu) * fv * img[v0 + 1, u0] + fu * fv * img[v0 + 1, u0 + 1])
+from profile_sampling import bilinear, visible_outlines
 
 
 def main():
@@ -51,33 +44,22 @@ def main():
         img = np.asarray(buf.get_pixels(oiio.FLOAT), dtype=np.float64)[:, :, 0]
         h, w = img.shape
         offsets = []
-        for leg in truth["legs"]:
-            if leg["status"] != "ok" or min(leg["visible_fraction"]) < 1.0:
-                continue
-            lines = np.array(leg["lines_px"], dtype=np.float64)
-            segs = np.array(leg["segments_px"], dtype=np.float64)
-            for i in range(2):
-                l = lines[i]
-                other_mid = 0.5 * (segs[1 - i][0] + segs[1 - i][1])
-                n = l[:2] / np.linalg.norm(l[:2])
-                if np.dot(l[:2], other_mid) + l[2] > 0:  # make n point away from the other outline
-                    n = -n
-                line_offsets = []
-                for t in np.linspace(0.1, 0.9, 40):
-                    p0 = segs[i][0] + t * (segs[i][1] - segs[i][0])
-                    p0 = p0 - (np.dot(l[:2], p0) + l[2]) / np.dot(l[:2], l[:2]) * l[:2]  # onto the line exactly
-                    u, v = p0[0] + xs * n[0], p0[1] + xs * n[1]
-                    if u.min() < 1 or v.min() < 1 or u.max() > w - 2 or v.max() > h - 2:
-                        continue
-                    c = bilinear(img, u, v)
-                    if c[xs <= -1.5].min() < 0.98 or c[xs >= 1.5].max() > 0.02:
-                        continue
-                    integral = np.trapz(c, xs)
-                    line_offsets.append(integral - half)
-                if len(line_offsets) >= 10:
-                    offsets += line_offsets
-                    line_means.append(np.mean(line_offsets))
-                line_offsets = []
+        for l, seg, n in visible_outlines(truth):
+            line_offsets = []
+            for t in np.linspace(0.1, 0.9, 40):
+                p0 = seg[0] + t * (seg[1] - seg[0])
+                p0 = p0 - (np.dot(l[:2], p0) + l[2]) / np.dot(l[:2], l[:2]) * l[:2]  # onto the line exactly
+                u, v = p0[0] + xs * n[0], p0[1] + xs * n[1]
+                if u.min() < 1 or v.min() < 1 or u.max() > w - 2 or v.max() > h - 2:
+                    continue
+                c = bilinear(img, u, v)
+                if c[xs <= -1.5].min() < 0.98 or c[xs >= 1.5].max() > 0.02:
+                    continue
+                integral = np.trapz(c, xs)
+                line_offsets.append(integral - half)
+            if len(line_offsets) >= 10:
+                offsets += line_offsets
+                line_means.append(np.mean(line_offsets))
         if offsets:
             o = np.array(offsets)
             print("%s: %d profiles, mean outward %+.4f px, RMS %.4f px" % (entry["id"], len(o), o.mean(), np.sqrt((o * o).mean())))

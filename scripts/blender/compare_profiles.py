@@ -23,6 +23,8 @@ import sys
 import numpy as np
 import OpenImageIO as oiio
 
+from profile_sampling import bilinear, visible_outlines
+
 
 def load(ds, entry):
     buf = oiio.ImageBuf(os.path.join(ds, entry["image"]))
@@ -31,15 +33,6 @@ def load(ds, entry):
         sys.exit("compare_profiles.py: %s: cannot read %s" % (ds, entry["image"]))
     bits = 8 if buf.spec().format == oiio.UINT8 else 16
     return np.asarray(px, dtype=np.float64)[:, :, 0] * (255.0 if bits == 8 else 65535.0)
-
-
-def bilinear(img, u, v):
-    h, w = img.shape
-    u0 = np.clip(np.floor(u).astype(int), 0, w - 2)
-    v0 = np.clip(np.floor(v).astype(int), 0, h - 2)
-    fu, fv = u - u0, v - v0
-    return ((1 - fu) * (1 - fv) * img[v0, u0] + fu * (1 - fv) * img[v0, u0 + 1] +
-            (1 - fu) * fv * img[v0 + 1, u0] + fu * fv * img[v0 + 1, u0 + 1])
 
 
 def main():
@@ -63,40 +56,30 @@ def main():
         truth = json.load(open(os.path.join(a.cycles, fc["truth"])))
         img_s, img_c = load(a.sgcal, fs), load(a.cycles, fc)
         h, w = img_s.shape
-        for leg in truth["legs"]:
-            if leg["status"] != "ok" or min(leg["visible_fraction"]) < 1.0:
+        for l, seg, n in visible_outlines(truth):
+            ps, pc = [], []
+            for t in np.linspace(0.2, 0.8, 20):
+                p0 = seg[0] + t * (seg[1] - seg[0])
+                u, v = p0[0] + xs * n[0], p0[1] + xs * n[1]
+                if u.min() < 1 or v.min() < 1 or u.max() > w - 2 or v.max() > h - 2:
+                    continue
+                ps.append(bilinear(img_s, u, v))
+                pc.append(bilinear(img_c, u, v))
+            if len(ps) < 10:
                 continue
-            lines = np.array(leg["lines_px"], dtype=np.float64)
-            segs = np.array(leg["segments_px"], dtype=np.float64)
-            for i in range(2):
-                l = lines[i]
-                n = l[:2] / np.linalg.norm(l[:2])
-                other = 0.5 * (segs[1 - i][0] + segs[1 - i][1])
-                if np.dot(l[:2], other) + l[2] > 0:
-                    n = -n
-                ps, pc = [], []
-                for t in np.linspace(0.2, 0.8, 20):
-                    p0 = segs[i][0] + t * (segs[i][1] - segs[i][0])
-                    u, v = p0[0] + xs * n[0], p0[1] + xs * n[1]
-                    if u.min() < 1 or v.min() < 1 or u.max() > w - 2 or v.max() > h - 2:
-                        continue
-                    ps.append(bilinear(img_s, u, v))
-                    pc.append(bilinear(img_c, u, v))
-                if len(ps) < 10:
-                    continue
-                s_mean, c_mean = np.mean(ps, 0), np.mean(pc, 0)
-                s_mean -= s_mean[outside].mean()
-                c_mean -= c_mean[outside].mean()
-                contrast = abs(c_mean[at3_in] - c_mean[at3_out])
-                if contrast < 1.0:
-                    continue
-                fractions.append(np.mean(np.abs(s_mean - c_mean)) / contrast)
-                contrast_s = abs(s_mean[at3_in] - s_mean[at3_out])
-                if contrast_s >= 1.0:  # the shape alone: each profile over its own contrast
-                    shapes.append(np.mean(np.abs(s_mean / contrast_s - c_mean / contrast)))
-                    contrast_ratio.append(contrast_s / contrast)
-                prof_s.append(s_mean / contrast)
-                prof_c.append(c_mean / contrast)
+            s_mean, c_mean = np.mean(ps, 0), np.mean(pc, 0)
+            s_mean -= s_mean[outside].mean()
+            c_mean -= c_mean[outside].mean()
+            contrast = abs(c_mean[at3_in] - c_mean[at3_out])
+            if contrast < 1.0:
+                continue
+            fractions.append(np.mean(np.abs(s_mean - c_mean)) / contrast)
+            contrast_s = abs(s_mean[at3_in] - s_mean[at3_out])
+            if contrast_s >= 1.0:  # the shape alone: each profile over its own contrast
+                shapes.append(np.mean(np.abs(s_mean / contrast_s - c_mean / contrast)))
+                contrast_ratio.append(contrast_s / contrast)
+            prof_s.append(s_mean / contrast)
+            prof_c.append(c_mean / contrast)
     if not fractions:
         sys.exit("compare_profiles.py: no fully visible outline in common")
     f = np.array(fractions)
