@@ -28,6 +28,20 @@ nlohmann::json ConsistencyCheck::Json() const {
           {"free_length_rms_m", free_length_rms_m}};
 }
 
+Platform WithoutLimits(const Platform& like, const IdentificationParameters& identified) {
+  PlatformSpec spec = like.spec();
+  const double stroke_m = spec.q_max_m - spec.q_min_m;
+  // (q_min no lower than the observed section allows: it must end on the leg's fixed part, both with
+  // `like`'s offsets and `identified`'s.)
+  const PerLeg<double> q0 = identified.q0_m();
+  const double shortest_q0 = std::min(*std::min_element(q0.begin(), q0.end()),
+                                      *std::min_element(spec.q0_m.begin(), spec.q0_m.end()));
+  spec.q_min_m = std::max(spec.q_min_m - 100.0 * stroke_m, spec.leg.section_end_m - shortest_q0 + 1e-6);
+  spec.q_max_m += 100.0 * stroke_m;
+  spec.joint_limits.reset();
+  return Platform::Create(spec);
+}
+
 ConsistencyCheck CheckConsistency(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                                   const IdentificationParameters& identified,
                                   const std::optional<BundleAdjustmentSummary>& free_fit,
@@ -39,17 +53,7 @@ ConsistencyCheck CheckConsistency(const std::vector<PlacementMeasurements>& meas
   held_options.fixed_variance_factor = free.variance_factor;
   // The held fit needs the method's geometry only: its stroke and joint limits are not part of the
   // test, and a poor method's model (its home pose outside the stroke) must still be judged, not refused.
-  PlatformSpec unlimited = a_priori.spec();
-  const double stroke_m = unlimited.q_max_m - unlimited.q_min_m;
-  // (q_min no lower than the observed section allows: it must end on the leg's fixed part,
-  // both with the a priori offsets and the method's).
-  const PerLeg<double> q0 = identified.q0_m();
-  const double shortest_q0 = std::min(*std::min_element(q0.begin(), q0.end()),
-                                      *std::min_element(unlimited.q0_m.begin(), unlimited.q0_m.end()));
-  unlimited.q_min_m = std::max(unlimited.q_min_m - 100.0 * stroke_m, unlimited.leg.section_end_m - shortest_q0 + 1e-6);
-  unlimited.q_max_m += 100.0 * stroke_m;
-  unlimited.joint_limits.reset();
-  const Platform model = PlatformFromParameters(identified, Platform::Create(unlimited), IdentificationFrames{});
+  const Platform model = PlatformFromParameters(identified, WithoutLimits(a_priori, identified), IdentificationFrames{});
   const BundleAdjustmentSummary held = CalibrateBundleAdjustment(measurements, model, held_options);
   ConsistencyCheck c;
   c.likelihood_ratio = std::max(0.0, 2.0 * (held.final_cost - free.final_cost));

@@ -35,6 +35,12 @@ struct ConsistencyCheck {
   nlohmann::json Json() const;
 };
 
+// `like` without the limits a far-off model could violate before it is judged: the stroke widened by
+// 100 strokes each side (q_min kept where the observed section still ends on the leg's fixed part, with
+// `like`'s offsets and `identified`'s) and no joint limits; shapes and the home pose stay. Throws
+// InputError when even that is no platform.
+Platform WithoutLimits(const Platform& like, const IdentificationParameters& identified);
+
 // `free_fit`: ml's fit of the same measurements (computed when not given).
 // InputError when the observations carry no outline normals.
 ConsistencyCheck CheckConsistency(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,

@@ -12,23 +12,6 @@
 namespace sgcal {
 namespace {
 
-// `like` with only its geometry kept: no observed section, joint limits or
-// stroke that a far-off model could violate before it is judged. (q_min stays
-// above what the section needs with both `like`'s offsets and `identified`'s.)
-Platform GeometryOnly(const Platform& like, const IdentificationParameters& identified) {
-  PlatformSpec spec = like.spec();
-  const double stroke_m = spec.q_max_m - spec.q_min_m;
-  spec.leg.section_start_m = 0.0;
-  spec.leg.section_end_m = 1e-6;
-  const PerLeg<double> q0 = identified.q0_m();
-  const double shortest_q0 = std::min(*std::min_element(q0.begin(), q0.end()),
-                                      *std::min_element(spec.q0_m.begin(), spec.q0_m.end()));
-  spec.q_min_m = std::max(spec.q_min_m - 100.0 * stroke_m, spec.leg.section_end_m - shortest_q0 + 1e-6);
-  spec.q_max_m += 100.0 * stroke_m;
-  spec.joint_limits.reset();
-  return Platform::Create(spec);
-}
-
 void CheckOffsets(const std::vector<PlacementMeasurements>& measurements, const Platform& a_priori,
                   const IdentificationParameters& identified, const SolutionCheckOptions& o, SolutionCheck* c) {
   const double stroke_m = a_priori.q_max_m() - a_priori.q_min_m();
@@ -63,7 +46,7 @@ void CheckForwardKinematics(const std::vector<PlacementMeasurements>& measuremen
   const IdentificationFrames identity;
   std::optional<Platform> reference, model;
   try {
-    const Platform relaxed = GeometryOnly(a_priori, identified);
+    const Platform relaxed = WithoutLimits(a_priori, identified);
     reference.emplace(PlatformFromParameters(ParametersFromPlatform(a_priori), relaxed, identity));
     model.emplace(PlatformFromParameters(identified, relaxed, identity));
   } catch (const InputError& e) {
@@ -110,19 +93,12 @@ std::string SolutionCheckOptions::Validate() const {
 }
 
 std::string SolutionCheck::Verdict() const {
-  std::string s = ToString(verdict);
-  if (verdict == SolutionVerdict::kImplausible) {
-    s += ": ";
-    for (size_t i = 0; i < problems.size(); ++i) s += (i ? "; " : "") + problems[i];
-  }
-  if (consistency)
-    s += fmt::format("{}self-check {}", verdict == SolutionVerdict::kImplausible ? "; " : " (",
-                     consistency->Verdict());
-  else
-    s += fmt::format("{}self-check not made: {}", verdict == SolutionVerdict::kImplausible ? "; " : " (",
-                     consistency_note);
-  if (verdict != SolutionVerdict::kImplausible) s += ")";
-  return s;
+  const std::string self =
+      consistency ? "self-check " + consistency->Verdict() : "self-check not made: " + consistency_note;
+  if (verdict != SolutionVerdict::kImplausible) return fmt::format("{} ({})", ToString(verdict), self);
+  std::string s = "implausible: ";
+  for (const std::string& p : problems) s += p + "; ";
+  return s + self;
 }
 
 nlohmann::json SolutionCheck::Json() const {

@@ -10,9 +10,10 @@
 // 2. Forward kinematics at every observed pose. The observations were taken
 //    at real poses, so the identified model must reach each one: FK with the
 //    identified parameters (identification frames, stroke and joint limits
-//    not enforced: only the geometry is judged) at each pose's mean encoder
+//    not enforced: only the kinematics are judged) at each pose's mean encoder
 //    readings, started from the a priori model's solution of the same
-//    readings. A pose where the a priori FK itself fails is not counted.
+//    readings (calib/consistency.h's WithoutLimits). A pose where the a priori
+//    FK itself fails is not counted.
 // 3. Residuals against the noise model: the likelihood-ratio test of
 //    calib/consistency.h (when the observations carry outline normals).
 //

@@ -357,17 +357,17 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         break;
       }
       LineFit f = *fit;
+      // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
+      const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
       if (refine) {
         const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
         const auto& clearance = leg.clearance[i];
         const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
-        // The leg's side of the line (the other outline's), for the optional square-root ramp.
-        const Vec2 other = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
-        const int inside = !o.step_curvature ? 0
-                           : f.line.x() * other.x() + f.line.y() * other.y() + f.line.z() > 0.0 ? 1 : -1;
+        const int inside_side = !o.step_curvature ? 0
+                                : f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z() > 0.0 ? 1 : -1;
         if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
                                                   clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
-                                                  inside)) {
+                                                  inside_side)) {
           f.line = step->line;
           // What the profiles' model does not explain (their residual beyond the image noise), as an
           // offset: misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
@@ -381,7 +381,6 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         }
       }
       // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
-      const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
       const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
       const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
       if (pred_side * fit_side < 0.0) f.line = -f.line;
