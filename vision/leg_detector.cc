@@ -390,14 +390,27 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     }
     if (ok && o.max_width_error_px > 0.0) {
       // The leg's apparent width is well predicted (its radius is known, its depth roughly): an outline fitted to
-      // another edge in the band (a leg behind, a shadow) makes the pair too wide or too narrow.
+      // another edge in the band (a leg behind, a shadow, the shading inside a leg lit from one side) makes the
+      // pair too wide or too narrow.
       auto width = [](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1, const Vec2& p) {
         return std::abs(l0.x() * p.x() + l0.y() * p.y() + l0.z()) + std::abs(l1.x() * p.x() + l1.y() * p.y() + l1.z());
       };
-      const Vec2 mid = 0.25 * (leg.segments_px[0][0] + leg.segments_px[0][1] + leg.segments_px[1][0] + leg.segments_px[1][1]);
-      const double predicted = width(leg.lines_px[0], leg.lines_px[1], mid);
-      const double measured = width(obs.lines[0].line, obs.lines[1].line, mid);
-      if (std::abs(measured - predicted) > o.max_width_error_px) miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
+      // Checked at both ends of the measured stretch and at its middle: a line pulled at one end keeps the
+      // right width at the middle. Without a model (o.model_free) at the middle alone: there the prediction
+      // is the image's own coarse pair of lines, less precise at its ends than the fit.
+      const Vec2 end0 = 0.5 * (leg.segments_px[0][0] + leg.segments_px[1][0]);
+      const Vec2 end1 = 0.5 * (leg.segments_px[0][1] + leg.segments_px[1][1]);
+      const double len = (end1 - end0).norm();
+      const double t_margin = len > 2.0 * o.end_margin_px && !o.model_free ? o.end_margin_px / len : 0.5;
+      for (const double t : {t_margin, 0.5, 1.0 - t_margin}) {
+        const Vec2 p = end0 + t * (end1 - end0);
+        const double predicted = width(leg.lines_px[0], leg.lines_px[1], p);
+        const double measured = width(obs.lines[0].line, obs.lines[1].line, p);
+        if (std::abs(measured - predicted) > o.max_width_error_px) {
+          miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
+          break;
+        }
+      }
     }
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);

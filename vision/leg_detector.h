@@ -48,7 +48,8 @@ struct DetectorOptions {
   double max_angle_deg = 20.0;
   int min_points = 30;
   // A leg whose two fitted outlines are farther apart or closer than the
-  // prediction by more than this (px, at the middle of the leg) gets status
+  // prediction by more than this (px, at either end of the measured stretch or its middle; without a
+  // model at the middle alone) gets status
   // kInconsistentWidth: one line was fitted to another edge. 0: off.
   double max_width_error_px = 1.0;
   StepFitOptions step;  // kModelStep

@@ -345,3 +345,86 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
 
 }  // namespace
 }  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// Seeded varied scenes (scenes/random_scene.h), photoreal with sensor noise, exact model, lenses with their
+// distortion: lit from one side, a leg's shaded outline can be nearly as dark as its backdrop, and the edges
+// nearest it are then the shading inside the leg or a shadow beside it. The outlines of the legs found,
+// against the analytic lines at 10, 50 and 90 % of the segment, and how many fully visible legs were found.
+struct VariedSceneFigures {
+  int fully_visible = 0, found = 0, samples = 0;
+  double offset2 = 0.0, worst_offset = 0.0;
+};
+
+VariedSceneFigures DetectVariedScenes() {
+  VariedSceneFigures f;
+  RenderOptions ro;  // the default: photoreal, one pass with exact coverage
+  Renderer renderer(ro);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Scene scene = RandomScene(seed);
+    PosePlan plan = scene.pose_plan;
+    plan.count = 2;
+    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, seed);
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      const Camera& cam = scene.cameras[c];
+      const bool distorted = cam.intrinsics.has_distortion();
+      const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
+      for (size_t k = 0; k < poses.size(); ++k) {
+        const RenderedImage img = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
+        const std::vector<float> value = distorted ? Remap(remap, img.value, false) : img.value;
+        const SensorImage dn = ApplySensor(value, cam.intrinsics.width, cam.intrinsics.height, scene.sensor, seed,
+                                           static_cast<std::uint64_t>(c * 16 + k));
+        cv::Mat grey;
+        cv::Mat(cam.intrinsics.height, cam.intrinsics.width, CV_16U, const_cast<std::uint16_t*>(dn.dn.data()))
+            .convertTo(grey, CV_32F);
+        const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
+        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
+        DetectorOptions o;
+        o.kind = DetectorKind::kModelStep;
+        const Prediction prediction =
+            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
+        for (const LegObservation& obs :
+             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o)) {
+          const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
+          if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0) {
+            ++f.fully_visible;
+            f.found += obs.status == LegStatus::kOk;
+          }
+          if (obs.status != LegStatus::kOk) continue;
+          for (size_t i = 0; i < 2; ++i) {
+            const auto& l = obs.lines[i].line;
+            for (double s : {0.1, 0.5, 0.9}) {
+              const Vec2 p = t.image.segments_px[i][0] + s * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
+              const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
+              f.offset2 += offset * offset;
+              f.worst_offset = std::max(f.worst_offset, std::abs(offset));
+              ++f.samples;
+            }
+          }
+        }
+      }
+    }
+  }
+  return f;
+}
+
+// The width of a leg is checked at both ends of its measured stretch and at its middle, so no outline
+// reported ok is farther from the truth than the width tolerance allows. Checked at the middle alone, a line
+// pulled toward another edge at one end passed: on these frames outline offset RMS 0.28 px, worst 1.65 px
+// (0.12 / 0.64 px with the three checks); on random scene 1's run 2.2 px at one end (docs/vision.md).
+TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
+  const VariedSceneFigures f = DetectVariedScenes();
+  std::printf("[ figures  ] random scenes 1-3, 2 poses, photoreal + noise, exact model: %d/%d fully visible legs "
+              "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%)\n",
+              f.found, f.fully_visible, std::sqrt(f.offset2 / std::max(f.samples, 1)), f.worst_offset, f.samples);
+  ASSERT_GT(f.fully_visible, 60);
+  ASSERT_GT(f.found, f.fully_visible / 2);
+  // The width tolerance (1 px) bounds how far one outline can be from where the other one puts it; with the
+  // other outline's own error and the 10/90 % samples lying beyond the checked stretch, 1.5 px.
+  EXPECT_LT(f.worst_offset, 1.5);
+}
+
+}  // namespace
+}  // namespace sgcal
