@@ -134,10 +134,15 @@ std::string BundleAdjustmentOptions::Validate() const {
 }
 
 std::string BundleAdjustmentSummary::BriefReport() const {
-  return fmt::format("method ml: {} placements, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
+  std::string left_out;
+  for (const PlacementLeftOut& p : placements_left_out)
+    left_out += fmt::format(" (placement {} ({}) left out: it sees {} legs over enough poses, at least 3 place its camera)",
+                            p.placement, p.camera, p.legs);
+  return fmt::format("method ml: {} placements{}, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
                      "RMS {:.2f} um; outline bias {:.3g} urad; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
-                     placements, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6, outline_bias_rad * 1e6,
-                     solve.initial_cost, solve.final_cost, solve.iterations, solve.termination, solve.rank, solve.parameters);
+                     placements, left_out, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6,
+                     outline_bias_rad * 1e6, solve.initial_cost, solve.final_cost, solve.iterations, solve.termination,
+                     solve.rank, solve.parameters);
 }
 
 namespace {
@@ -165,42 +170,55 @@ struct MlState {
   double bias = 0.0;                       // outline bias (rad), constant unless estimated
 };
 
-// Camera poses from plane-based joint centres (h1.A = +R, h2.A = -R over the
-// poses) registered onto the a priori base.
+// One placement's plane-based joint centres (h1.A = +R, h2.A = -R over the
+// poses, in the camera frame) beside the a priori A_j of the same legs: the
+// pairs that register the camera onto the base.
+struct JointCentrePairs {
+  std::vector<Vec3> A_in_base, A_in_camera;
+};
+
+JointCentrePairs PlaneJointCentres(const PlacementMeasurements& pm, const PerLeg<Vec3>& A_id, double R) {
+  JointCentrePairs out;
+  for (int j = 1; j <= 6; ++j) {
+    std::vector<Eigen::RowVector3d> rows;
+    std::vector<double> rhs;
+    for (const PoseMeasurement& p : pm.poses)
+      if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
+        if (!m->has_h)
+          throw InputError(fmt::format("method ml: placement {} pose {} leg {}: the observations carry no outline "
+                                       "normals h_camera (needed on the outlines themselves)",
+                                       pm.placement, p.pose_index, j));
+        rows.push_back(m->h[0].transpose());
+        rhs.push_back(R);
+        rows.push_back(m->h[1].transpose());
+        rhs.push_back(-R);
+      }
+    if (rows.size() < 4) continue;
+    Eigen::MatrixXd H(static_cast<long>(rows.size()), 3);
+    Eigen::VectorXd b(static_cast<long>(rows.size()));
+    for (size_t i = 0; i < rows.size(); ++i) H.row(static_cast<long>(i)) = rows[i], b(static_cast<long>(i)) = rhs[i];
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    if (!(svd.singularValues()(2) > 1e-9 * svd.singularValues()(0))) continue;
+    out.A_in_base.push_back(A_id[static_cast<size_t>(j - 1)]);
+    out.A_in_camera.push_back(svd.solve(b));
+  }
+  return out;
+}
+
+std::string TooFewLegsMessage(const PlacementMeasurements& pm, size_t legs) {
+  return fmt::format("method ml: placement {} ({}) sees {} legs over enough poses; at least 3 are needed to place the "
+                     "camera",
+                     pm.placement, pm.camera, legs);
+}
+
+// Camera poses from the plane-based joint centres registered onto the a priori base.
 std::vector<Pose6> InitialCameraPoses(const std::vector<PlacementMeasurements>& measurements, const PerLeg<Vec3>& A_id,
                                       double R) {
   std::vector<Pose6> cameras(measurements.size());
   for (size_t c = 0; c < measurements.size(); ++c) {
-    const PlacementMeasurements& pm = measurements[c];
-    std::vector<Vec3> src, dst;
-    for (int j = 1; j <= 6; ++j) {
-      std::vector<Eigen::RowVector3d> rows;
-      std::vector<double> rhs;
-      for (const PoseMeasurement& p : pm.poses)
-        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]) {
-          if (!m->has_h)
-            throw InputError(fmt::format("method ml: placement {} pose {} leg {}: the observations carry no outline "
-                                         "normals h_camera (needed on the outlines themselves)",
-                                         pm.placement, p.pose_index, j));
-          rows.push_back(m->h[0].transpose());
-          rhs.push_back(R);
-          rows.push_back(m->h[1].transpose());
-          rhs.push_back(-R);
-        }
-      if (rows.size() < 4) continue;
-      Eigen::MatrixXd H(static_cast<long>(rows.size()), 3);
-      Eigen::VectorXd b(static_cast<long>(rows.size()));
-      for (size_t i = 0; i < rows.size(); ++i) H.row(static_cast<long>(i)) = rows[i], b(static_cast<long>(i)) = rhs[i];
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeThinU | Eigen::ComputeThinV);
-      if (!(svd.singularValues()(2) > 1e-9 * svd.singularValues()(0))) continue;
-      src.push_back(A_id[static_cast<size_t>(j - 1)]);
-      dst.push_back(svd.solve(b));
-    }
-    if (src.size() < 3)
-      throw InputError(fmt::format("method ml: placement {} ({}) sees {} legs over enough poses; at least 3 are needed "
-                                   "to place the camera",
-                                   pm.placement, pm.camera, src.size()));
-    cameras[c] = ToPose6(BestRigidMotion(src, dst));
+    const JointCentrePairs pairs = PlaneJointCentres(measurements[c], A_id, R);
+    if (pairs.A_in_base.size() < 3) throw InputError(TooFewLegsMessage(measurements[c], pairs.A_in_base.size()));
+    cameras[c] = ToPose6(BestRigidMotion(pairs.A_in_base, pairs.A_in_camera));
   }
   return cameras;
 }
@@ -432,10 +450,21 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
                                                   const Platform& a_priori, const BundleAdjustmentOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   if (std::string e = o.Validate(); !e.empty()) throw InputError("ml options: " + e);
-  MlState st = StartingState(measurements, a_priori);
-
   BundleAdjustmentSummary s;
-  s.placements = static_cast<int>(measurements.size());
+  // A placement whose camera cannot be placed (fewer than 3 legs over enough poses) is left out, and said;
+  // the others calibrate (the rank in the summary says whether every parameter is still determined).
+  std::vector<PlacementMeasurements> kept;
+  const PerLeg<Vec3> A_id = ParametersFromPlatform(a_priori).A_in_base_id();
+  for (const PlacementMeasurements& pm : measurements) {
+    const size_t legs = PlaneJointCentres(pm, A_id, a_priori.leg().radius_m).A_in_base.size();
+    if (legs >= 3) kept.push_back(pm);
+    else s.placements_left_out.push_back({pm.placement, pm.camera, static_cast<int>(legs)});
+  }
+  if (kept.empty())
+    throw InputError(TooFewLegsMessage(measurements.front(), static_cast<size_t>(s.placements_left_out.front().legs)) +
+                     " (and so does every other placement)");
+  MlState st = StartingState(kept, a_priori);
+  s.placements = static_cast<int>(kept.size());
   s.poses = static_cast<int>(st.effectors.size());
   // Three passes: the plane sigma and variance factor of the first are guesses (whitening at the a priori
   // state), the next two use the robust spread of the previous pass's residuals at its solution.
@@ -445,7 +474,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
-    AddResiduals(measurements, o, sigma_plane, s0, st, problem, &s, &whitened);
+    AddResiduals(kept, o, sigma_plane, s0, st, problem, &s, &whitened);
     if (o.hold_parameters)
       for (double* block : {st.base.data(), st.eff.data(), st.q0.data()})
         if (problem.HasParameterBlock(block)) problem.SetParameterBlockConstant(block);
@@ -460,7 +489,7 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     ceres::Solve(so, &problem, &cs);
     s.sigma_plane_m = sigma_plane;
     s.variance_factor = s0;
-    const double mad_sigma = MeasureResiduals(measurements, st, &s);
+    const double mad_sigma = MeasureResiduals(kept, st, &s);
     s.final_cost = cs.final_cost;
     if (pass < 2) {
       if (!(o.fixed_sigma_plane_m > 0.0)) sigma_plane = std::max(mad_sigma, 1e-9);

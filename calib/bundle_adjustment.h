@@ -85,6 +85,13 @@ struct BundleAdjustmentOptions {
   std::string Validate() const;
 };
 
+// A placement ml left out: its camera cannot be placed (fewer than 3 legs over enough poses).
+struct PlacementLeftOut {
+  int placement = 0;
+  std::string camera;
+  int legs = 0;  // legs seen over enough poses
+};
+
 struct BundleAdjustmentSummary {
   StepSummary solve;
   double plane_rms_m = 0.0;        // RMS of the plane residuals at the solution
@@ -95,16 +102,19 @@ struct BundleAdjustmentSummary {
   double variance_factor = 1.0;    // s0 of the whitened residuals (1 when not estimated)
   double final_cost = 0.0;         // Ceres cost (robust loss included) of the last pass, at these weights
   int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
-  int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;
+  int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;  // placements used
+  std::vector<PlacementLeftOut> placements_left_out;
   std::array<double, kNumParameters> std_m{};  // predicted standard deviations (0 when unknown)
   std::optional<ParameterUncertainty> uncertainty;  // covariance, correlations, least observable directions
   IdentificationParameters identified;
   std::string BriefReport() const;
 };
 
-// `measurements` must carry the outline normals (AxisMeasurement::has_h).
-// InputError when they do not or when too little is seen; RunError when the
-// solve fails.
+// `measurements` must carry the outline normals (AxisMeasurement::has_h). A
+// placement that sees fewer than 3 legs over enough poses is left out (its
+// camera cannot be placed) and named in placements_left_out. InputError when
+// the normals are missing or no placement is left; RunError when the solve
+// fails.
 BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMeasurements>& measurements,
                                                   const Platform& a_priori, const BundleAdjustmentOptions& options);
 

@@ -276,6 +276,10 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
     out["length_rms_m"] = s.ml->length_rms_m;
     out["outline_bias_rad"] = s.ml->outline_bias_rad;
     out["whitened_observations"] = s.ml->whitened_observations;
+    json left_out = json::array();
+    for (const PlacementLeftOut& p : s.ml->placements_left_out)
+      left_out.push_back({{"placement", p.placement}, {"camera", p.camera}, {"legs", p.legs}});
+    out["placements_left_out"] = left_out;
     out["variance_factor"] = s.ml->variance_factor;
     if (s.ml->uncertainty) out["uncertainty"] = s.ml->uncertainty->Json();
   }

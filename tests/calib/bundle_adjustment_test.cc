@@ -13,6 +13,9 @@
 #include "calib/parameter_uncertainty.h"
 #include "calib/simulation.h"
 #include "scenes/default_scene.h"
+#include "scenes/errors.h"
+#include "scenes/perturbation.h"
+#include "scenes/pose_plan.h"
 #include "scenes/random.h"
 
 namespace sgcal {
@@ -317,6 +320,58 @@ TEST(OutlineBiasTest, InjectedBiasIsRecovered) {
   std::printf("condition with b unknown %.3g, with b known %.3g; error when b is ignored %.3g m\n",
               with.calibration.ml->solve.condition, without.calibration.ml->solve.condition, worst_without);
   EXPECT_LT(with.calibration.ml->solve.condition, 10.0 * without.calibration.ml->solve.condition);
+}
+
+}  // namespace
+}  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// A camera placement that sees too few legs to be placed (fewer than 3 over
+// enough poses: a bad viewpoint, legs lost to low contrast) is left out and
+// named; the others calibrate. On the truth's outlines of the default scene
+// with placement 2 cut down to two legs, ml from the a priori model (2 mm
+// off) still gives the 30 parameters back exactly at full rank (every leg is
+// seen by another placement). With every placement cut down, an error that
+// says why.
+TEST(BundleAdjustmentTest, APlacementThatCannotBePlacedIsLeftOutAndNamed) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 7);
+  std::vector<PlacementMeasurements> grouped = GroupByPose(ExactObservations(scene, poses, o), AxisPoint::kLs, "test");
+  ASSERT_EQ(grouped.size(), 3u);
+  auto keep_two_legs = [](PlacementMeasurements& pm) {
+    for (PoseMeasurement& p : pm.poses) {
+      int kept = 0;
+      for (auto& leg : p.legs)
+        if (leg && ++kept > 2) leg.reset();
+    }
+  };
+  std::vector<PlacementMeasurements> starved = grouped;
+  keep_two_legs(starved[1]);
+  const Platform a_priori = PerturbPlatform(scene.platform, 11);
+  const BundleAdjustmentSummary s = CalibrateBundleAdjustment(starved, a_priori, BundleAdjustmentOptions{});
+  ASSERT_EQ(s.placements_left_out.size(), 1u);
+  EXPECT_EQ(s.placements_left_out[0].placement, starved[1].placement);
+  EXPECT_EQ(s.placements_left_out[0].camera, starved[1].camera);
+  EXPECT_EQ(s.placements_left_out[0].legs, 2);
+  EXPECT_EQ(s.placements, 2);
+  EXPECT_NE(s.BriefReport().find("left out"), std::string::npos) << s.BriefReport();
+  EXPECT_EQ(s.solve.rank, kNumParameters);
+  const IdentificationParameters truth = ParametersFromPlatform(scene.platform);
+  double worst = 0.0;
+  for (int i = 0; i < kNumParameters; ++i) worst = std::max(worst, std::abs(s.identified[i] - truth[i]));
+  EXPECT_LT(worst, 1e-7);  // exact outlines: the truth back, to the solver's tolerance
+
+  for (PlacementMeasurements& pm : starved) keep_two_legs(pm);
+  try {
+    CalibrateBundleAdjustment(starved, a_priori, BundleAdjustmentOptions{});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sees 2 legs over enough poses; at least 3 are needed"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
