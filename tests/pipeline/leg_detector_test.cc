@@ -282,55 +282,76 @@ TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
   EXPECT_GT(with_model.median_z(), 0.4);  // not inflated beyond the actual error
 }
 
-// Seeded varied scenes (scenes/random_scene.h, lens distortion removed: the
-// occlusion logic does not depend on it), flat renders: with the prediction's
-// clearance (vision/prediction.h, exact model), no leg the truth marks hidden
-// by another part is reported ok, and the legs the truth calls fully visible
-// are found.
+// Seeded varied scenes (scenes/random_scene.h), every camera at 2 poses of each plan, the exact model's
+// prediction with its clearance (vision/prediction.h): `visit(seed, camera, pose, truth, observation)` for
+// every leg DetectLegs reports. Flat renders are the render's values x 255, without lens distortion (the
+// occlusion logic does not depend on it); photoreal ones keep the lens and go through the sensor model.
+template <typename Visit>
+void DetectOnRandomScenes(std::uint64_t last_seed, const RenderOptions& ro, DetectorKind kind, Visit&& visit) {
+  const bool flat = ro.shading == Shading::kFlat;
+  Renderer renderer(ro);
+  for (std::uint64_t seed = 1; seed <= last_seed; ++seed) {
+    Scene scene = RandomScene(seed);
+    if (flat)
+      for (Camera& cam : scene.cameras) cam.intrinsics.distortion = {0, 0, 0, 0, 0};
+    PosePlan plan = scene.pose_plan;
+    plan.count = 2;
+    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, seed);
+    for (size_t c = 0; c < scene.cameras.size(); ++c) {
+      const Camera& cam = scene.cameras[c];
+      const bool distorted = cam.intrinsics.has_distortion();
+      const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
+      for (size_t k = 0; k < poses.size(); ++k) {
+        const RenderedImage img = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
+        cv::Mat grey;
+        if (flat) {
+          cv::Mat(img.height, img.width, CV_32F, const_cast<float*>(img.value.data())).convertTo(grey, CV_32F, 255.0);
+        } else {
+          const std::vector<float> value = distorted ? Remap(remap, img.value, false) : img.value;
+          const SensorImage dn = ApplySensor(value, cam.intrinsics.width, cam.intrinsics.height, scene.sensor, seed,
+                                             static_cast<std::uint64_t>(c * 16 + k));
+          cv::Mat(cam.intrinsics.height, cam.intrinsics.width, CV_16U, const_cast<std::uint16_t*>(dn.dn.data()))
+              .convertTo(grey, CV_32F);
+        }
+        const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
+        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
+        DetectorOptions o;
+        o.kind = kind;
+        const Prediction prediction =
+            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
+        for (const LegObservation& obs :
+             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o))
+          visit(seed, cam, k, truth.legs[static_cast<size_t>(obs.index - 1)], obs);
+      }
+    }
+  }
+}
+
+bool FullyVisible(const LegTruth& t) { return t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0; }
+
+// Flat renders: no leg the truth marks hidden by another part is reported ok, and the legs the truth calls
+// fully visible are found.
 TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
   int occluded = 0, occluded_ok = 0, fully_visible = 0, fully_visible_ok = 0, crowded_or_hidden = 0;
   std::map<std::string, int> reasons;
   RenderOptions ro;
   ro.shading = Shading::kFlat;
   ro.samples_per_pixel = 16;
-  Renderer renderer(ro);
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    Scene scene = RandomScene(seed);
-    for (Camera& cam : scene.cameras) cam.intrinsics.distortion = {0, 0, 0, 0, 0};
-    PosePlan plan = scene.pose_plan;
-    plan.count = 2;
-    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, seed);
-    for (size_t c = 0; c < scene.cameras.size(); ++c) {
-      const Camera& cam = scene.cameras[c];
-      for (size_t k = 0; k < poses.size(); ++k) {
-        const RenderedImage img = renderer.Render(scene, cam, cam.intrinsics, poses[k]);
-        cv::Mat grey;
-        cv::Mat(img.height, img.width, CV_32F, const_cast<float*>(img.value.data())).convertTo(grey, CV_32F, 255.0);
-        const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
-        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
-        DetectorOptions o;
-        o.kind = DetectorKind::kDevernayTls;
-        const Prediction prediction =
-            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
-        for (const LegObservation& obs :
-             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o)) {
-          const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
-          const bool ok = obs.status == LegStatus::kOk;
-          if (t.status == "occluded") {
-            ++occluded;
-            occluded_ok += ok;
-            EXPECT_FALSE(ok) << "seed " << seed << " " << cam.name << " pose " << k << " leg " << obs.index;
-          }
-          if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0) {
-            ++fully_visible;
-            fully_visible_ok += ok;
-            if (!ok) ++reasons[ToString(obs.reason)];
-          }
-          crowded_or_hidden += obs.reason == LegMissReason::kOcclusion || obs.reason == LegMissReason::kClutter;
-        }
-      }
-    }
-  }
+  DetectOnRandomScenes(5, ro, DetectorKind::kDevernayTls,
+                       [&](std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t, const LegObservation& obs) {
+                         const bool ok = obs.status == LegStatus::kOk;
+                         if (t.status == "occluded") {
+                           ++occluded;
+                           occluded_ok += ok;
+                           EXPECT_FALSE(ok) << "seed " << seed << " " << cam.name << " pose " << k << " leg " << obs.index;
+                         }
+                         if (FullyVisible(t)) {
+                           ++fully_visible;
+                           fully_visible_ok += ok;
+                           if (!ok) ++reasons[ToString(obs.reason)];
+                         }
+                         crowded_or_hidden += obs.reason == LegMissReason::kOcclusion || obs.reason == LegMissReason::kClutter;
+                       });
   std::string missed;
   for (const auto& [reason, n] : reasons) missed += " " + reason + ": " + std::to_string(n);
   std::printf("[ figures  ] 5 random scenes, flat renders: %d legs occluded in the truth, %d reported ok; %d/%d fully "
@@ -343,87 +364,42 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
   EXPECT_GE(fully_visible_ok, 0.8 * fully_visible);
 }
 
-}  // namespace
-}  // namespace sgcal
-
-namespace sgcal {
-namespace {
-
-// Seeded varied scenes (scenes/random_scene.h), photoreal with sensor noise, exact model, lenses with their
-// distortion: lit from one side, a leg's shaded outline can be nearly as dark as its backdrop, and the edges
-// nearest it are then the shading inside the leg or a shadow beside it. The outlines of the legs found,
-// against the analytic lines at 10, 50 and 90 % of the segment, and how many fully visible legs were found.
-struct VariedSceneFigures {
+// Photoreal with sensor noise, lenses with their distortion: lit from one side, a leg's shaded outline can be
+// nearly as dark as its backdrop, and the edges nearest it are then the shading inside the leg or a shadow
+// beside it. The width of a leg is checked at both ends of its measured stretch and at its middle, so no
+// outline reported ok is farther from the truth (at 10, 50 and 90 % of its segment) than the width tolerance
+// allows. Checked at the middle alone, a line pulled toward another edge at one end passed: on these frames
+// outline offset RMS 0.28 px, worst 1.65 px (0.12 / 0.64 px with the three checks); on random scene 1's run
+// 2.2 px at one end (docs/vision.md).
+TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
   int fully_visible = 0, found = 0, samples = 0;
   double offset2 = 0.0, worst_offset = 0.0;
-};
-
-VariedSceneFigures DetectVariedScenes() {
-  VariedSceneFigures f;
-  RenderOptions ro;  // the default: photoreal, one pass with exact coverage
-  Renderer renderer(ro);
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    const Scene scene = RandomScene(seed);
-    PosePlan plan = scene.pose_plan;
-    plan.count = 2;
-    const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, seed);
-    for (size_t c = 0; c < scene.cameras.size(); ++c) {
-      const Camera& cam = scene.cameras[c];
-      const bool distorted = cam.intrinsics.has_distortion();
-      const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
-      for (size_t k = 0; k < poses.size(); ++k) {
-        const RenderedImage img = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
-        const std::vector<float> value = distorted ? Remap(remap, img.value, false) : img.value;
-        const SensorImage dn = ApplySensor(value, cam.intrinsics.width, cam.intrinsics.height, scene.sensor, seed,
-                                           static_cast<std::uint64_t>(c * 16 + k));
-        cv::Mat grey;
-        cv::Mat(cam.intrinsics.height, cam.intrinsics.width, CV_16U, const_cast<std::uint16_t*>(dn.dn.data()))
-            .convertTo(grey, CV_32F);
-        const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
-        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
-        DetectorOptions o;
-        o.kind = DetectorKind::kModelStep;
-        const Prediction prediction =
-            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
-        for (const LegObservation& obs :
-             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o)) {
-          const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
-          if (t.in_view && t.visible_fraction[0] == 1.0 && t.visible_fraction[1] == 1.0) {
-            ++f.fully_visible;
-            f.found += obs.status == LegStatus::kOk;
-          }
-          if (obs.status != LegStatus::kOk) continue;
-          for (size_t i = 0; i < 2; ++i) {
-            const auto& l = obs.lines[i].line;
-            for (double s : {0.1, 0.5, 0.9}) {
-              const Vec2 p = t.image.segments_px[i][0] + s * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
-              const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
-              f.offset2 += offset * offset;
-              f.worst_offset = std::max(f.worst_offset, std::abs(offset));
-              ++f.samples;
-            }
-          }
-        }
-      }
-    }
-  }
-  return f;
-}
-
-// The width of a leg is checked at both ends of its measured stretch and at its middle, so no outline
-// reported ok is farther from the truth than the width tolerance allows. Checked at the middle alone, a line
-// pulled toward another edge at one end passed: on these frames outline offset RMS 0.28 px, worst 1.65 px
-// (0.12 / 0.64 px with the three checks); on random scene 1's run 2.2 px at one end (docs/vision.md).
-TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
-  const VariedSceneFigures f = DetectVariedScenes();
+  DetectOnRandomScenes(3, RenderOptions{}, DetectorKind::kModelStep,
+                       [&](std::uint64_t, const Camera&, size_t, const LegTruth& t, const LegObservation& obs) {
+                         if (FullyVisible(t)) {
+                           ++fully_visible;
+                           found += obs.status == LegStatus::kOk;
+                         }
+                         if (obs.status != LegStatus::kOk) return;
+                         for (size_t i = 0; i < 2; ++i)
+                           for (double f : {0.1, 0.5, 0.9}) {
+                             const Vec2 p = t.image.segments_px[i][0] +
+                                            f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
+                             const auto& l = obs.lines[i].line;
+                             const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
+                             offset2 += offset * offset;
+                             worst_offset = std::max(worst_offset, std::abs(offset));
+                             ++samples;
+                           }
+                       });
   std::printf("[ figures  ] random scenes 1-3, 2 poses, photoreal + noise, exact model: %d/%d fully visible legs "
               "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%)\n",
-              f.found, f.fully_visible, std::sqrt(f.offset2 / std::max(f.samples, 1)), f.worst_offset, f.samples);
-  ASSERT_GT(f.fully_visible, 60);
-  ASSERT_GT(f.found, f.fully_visible / 2);
+              found, fully_visible, std::sqrt(offset2 / std::max(samples, 1)), worst_offset, samples);
+  ASSERT_GT(fully_visible, 60);
+  ASSERT_GT(found, fully_visible / 2);
   // The width tolerance (1 px) bounds how far one outline can be from where the other one puts it; with the
   // other outline's own error and the 10/90 % samples lying beyond the checked stretch, 1.5 px.
-  EXPECT_LT(f.worst_offset, 1.5);
+  EXPECT_LT(worst_offset, 1.5);
 }
 
 }  // namespace
