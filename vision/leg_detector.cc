@@ -66,10 +66,6 @@ std::string DetectorOptions::Validate() const {
 
 namespace {
 
-// A second edge of one outline's band is looked for among the edge points farther than this from the first
-// fitted line (px): beyond the line fit's inlier threshold and the blur of one edge.
-constexpr double kSecondEdgeApartPx = 2.0;
-
 // Every value the maps depend on, exactly (no packing that two cameras could share).
 using IntrinsicsKey = std::array<double, 11>;
 
@@ -297,41 +293,6 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     return grey;
   };
   const Eigen::Matrix3d Kt = k.K().transpose();
-  // The step refinement (model detector) and the orientation of one outline's fitted line.
-  auto Finish = [&](const PredictedLeg& leg, size_t i, LineFit f) {
-    const Eigen::Vector3d& pred = leg.lines_px[i];
-    const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
-    const Vec2 dir = (s1 - s0).normalized();
-    const double len = (s1 - s0).norm();
-    // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
-    const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
-    if (refine) {
-      const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-      const auto& clearance = leg.clearance[i];
-      const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
-      const int inside_side = !o.step_curvature ? 0
-                              : f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z() > 0.0 ? 1 : -1;
-      if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
-                                                clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
-                                                inside_side)) {
-        f.line = step->line;
-        // What the profiles' model does not explain (their residual beyond the image noise), as an
-        // offset: misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
-        const double noise = edge_stats.image_noise;
-        const double misfit = std::sqrt(std::max(0.0, step->rms_grey * step->rms_grey - noise * noise));
-        const double slope = step->jump_grey * 0.3989422804014327 / std::max(step->blur_px, 0.3);
-        if (o.model_error_scale > 0.0 && slope > 0.0) {
-          f.sigma_offset_px = std::hypot(f.sigma_offset_px, o.model_error_scale * misfit / slope);
-          f.covariance(1, 1) = f.sigma_offset_px * f.sigma_offset_px;
-        }
-      }
-    }
-    // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
-    const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
-    const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
-    if (pred_side * fit_side < 0.0) f.line = -f.line;
-    return f;
-  };
   std::vector<LegObservation> out;
   for (const PredictedLeg& predicted_leg : legs) {
     LegObservation obs;
@@ -340,11 +301,6 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     obs.shift_px = o.search_px > 0.0 ? FindLegShift(edges, predicted_leg, o) : 0.0;
     const PredictedLeg leg = Shifted(predicted_leg, obs.shift_px);
     bool ok = true;
-    struct SecondEdge {
-      LineFit fit;
-      std::vector<Vec2> points;
-    };
-    std::array<std::optional<SecondEdge>, 2> second_edge;
     auto miss = [&](LegStatus status, LegMissReason reason) {
       obs.status = status;
       obs.reason = reason;
@@ -400,26 +356,34 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         miss(LegStatus::kNotFound, LegMissReason::kFit);
         break;
       }
-      LineFit f = Finish(leg, i, *fit);
-      // A second edge in the band, parallel and apart from the first (the outline beside a highlight or a
-      // shading edge inside the leg, or beside a shadow): what the width check falls back to.
-      std::vector<Vec2> rest;
-      for (const Vec2& p : points)
-        if (std::abs(fit->line.x() * p.x() + fit->line.y() * p.y() + fit->line.z()) > kSecondEdgeApartPx) rest.push_back(p);
-      if (static_cast<int>(rest.size()) >= o.min_points)
-        if (const auto second = FitLine(rest, fit_options); second && second->points >= o.min_points) {
-          // Inside the band over the whole measured stretch, as every point it may be fitted to (a line of
-          // edges that only crosses the band, such as a neighbouring leg's outline, leaves it).
-          const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-          bool in_band = true;
-          for (const Vec2& end : {from, to}) {
-            const Eigen::Vector3d& l = second->line;
-            // How far from the prediction, along its normal n, the second line passes at this end.
-            const double t = -(l.x() * end.x() + l.y() * end.y() + l.z()) / (l.x() * n.x() + l.y() * n.y());
-            in_band = in_band && std::isfinite(t) && std::abs(t) <= o.band_px;
+      LineFit f = *fit;
+      // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
+      const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
+      if (refine) {
+        const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+        const auto& clearance = leg.clearance[i];
+        const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
+        const int inside_side = !o.step_curvature ? 0
+                                : f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z() > 0.0 ? 1 : -1;
+        if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
+                                                  clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
+                                                  inside_side)) {
+          f.line = step->line;
+          // What the profiles' model does not explain (their residual beyond the image noise), as an
+          // offset: misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
+          const double noise = edge_stats.image_noise;
+          const double misfit = std::sqrt(std::max(0.0, step->rms_grey * step->rms_grey - noise * noise));
+          const double slope = step->jump_grey * 0.3989422804014327 / std::max(step->blur_px, 0.3);
+          if (o.model_error_scale > 0.0 && slope > 0.0) {
+            f.sigma_offset_px = std::hypot(f.sigma_offset_px, o.model_error_scale * misfit / slope);
+            f.covariance(1, 1) = f.sigma_offset_px * f.sigma_offset_px;
           }
-          if (in_band) second_edge[i] = SecondEdge{*second, std::move(rest)};
         }
+      }
+      // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
+      const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
+      const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
+      if (pred_side * fit_side < 0.0) f.line = -f.line;
       obs.lines[i] = f;
       obs.edge_points[i] = std::move(points);
       obs.h_camera[i] = (Kt * f.line).normalized();
@@ -438,40 +402,13 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const Vec2 end1 = 0.5 * (leg.segments_px[0][1] + leg.segments_px[1][1]);
       const double len = (end1 - end0).norm();
       const double t_margin = len > 2.0 * o.end_margin_px && !o.model_free ? o.end_margin_px / len : 0.5;
-      auto width_error = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
-        double worst = 0.0;
-        for (const double t : {t_margin, 0.5, 1.0 - t_margin}) {
-          const Vec2 p = end0 + t * (end1 - end0);
-          worst = std::max(worst, std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)));
-        }
-        return worst;
-      };
-      if (width_error(obs.lines[0].line, obs.lines[1].line) > o.max_width_error_px) {
-        // One outline (or both) is on another edge. If a second edge in a band gives a pair of the predicted
-        // width, that pair is the leg (of several, the one closest to the predicted width).
-        std::array<std::optional<LineFit>, 2> alternative;
-        for (size_t i = 0; i < 2; ++i)
-          if (second_edge[i]) alternative[i] = Finish(leg, i, second_edge[i]->fit);
-        int best = -1;
-        double best_error = o.max_width_error_px;
-        for (int c = 1; c < 4; ++c) {  // bit i: line i from its second edge
-          if (((c & 1) && !alternative[0]) || ((c & 2) && !alternative[1])) continue;
-          const double e = width_error(((c & 1) ? *alternative[0] : obs.lines[0]).line,
-                                       ((c & 2) ? *alternative[1] : obs.lines[1]).line);
-          if (e <= best_error) {
-            best = c;
-            best_error = e;
-          }
-        }
-        if (best < 0) {
+      for (const double t : {t_margin, 0.5, 1.0 - t_margin}) {
+        const Vec2 p = end0 + t * (end1 - end0);
+        const double predicted = width(leg.lines_px[0], leg.lines_px[1], p);
+        const double measured = width(obs.lines[0].line, obs.lines[1].line, p);
+        if (std::abs(measured - predicted) > o.max_width_error_px) {
           miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
-        } else {
-          for (size_t i = 0; i < 2; ++i)
-            if (best & (1 << i)) {
-              obs.lines[i] = *alternative[i];
-              obs.edge_points[i] = std::move(second_edge[i]->points);
-              obs.h_camera[i] = (Kt * obs.lines[i].line).normalized();
-            }
+          break;
         }
       }
     }
