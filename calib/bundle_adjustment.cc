@@ -460,9 +460,10 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     if (legs >= 3) kept.push_back(pm);
     else s.placements_left_out.push_back({pm.placement, pm.camera, static_cast<int>(legs)});
   }
+  if (measurements.empty()) throw InputError("method ml: no placement has observations");
   if (kept.empty())
     throw InputError(TooFewLegsMessage(measurements.front(), static_cast<size_t>(s.placements_left_out.front().legs)) +
-                     " (and so does every other placement)");
+                     (measurements.size() > 1 ? " (and so does every other placement)" : ""));
   MlState st = StartingState(kept, a_priori);
   s.placements = static_cast<int>(kept.size());
   s.poses = static_cast<int>(st.effectors.size());

@@ -372,6 +372,7 @@ TEST(BundleAdjustmentTest, APlacementThatCannotBePlacedIsLeftOutAndNamed) {
     EXPECT_NE(std::string(e.what()).find("sees 2 legs over enough poses; at least 3 are needed"), std::string::npos)
         << e.what();
   }
+  EXPECT_THROW(CalibrateBundleAdjustment({}, a_priori, BundleAdjustmentOptions{}), InputError);  // nothing at all
 }
 
 }  // namespace
