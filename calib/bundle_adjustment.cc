@@ -133,11 +133,14 @@ std::string BundleAdjustmentOptions::Validate() const {
   return "";
 }
 
+std::string PlacementLeftOut::Describe() const {
+  return fmt::format("placement {} ({}) left out: it sees {} legs over enough poses, at least 3 place its camera",
+                     placement, camera, legs);
+}
+
 std::string BundleAdjustmentSummary::BriefReport() const {
   std::string left_out;
-  for (const PlacementLeftOut& p : placements_left_out)
-    left_out += fmt::format(" (placement {} ({}) left out: it sees {} legs over enough poses, at least 3 place its camera)",
-                            p.placement, p.camera, p.legs);
+  for (const PlacementLeftOut& p : placements_left_out) left_out += " (" + p.Describe() + ")";
   return fmt::format("method ml: {} placements{}, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
                      "RMS {:.2f} um; outline bias {:.3g} urad; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
                      placements, left_out, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6,
@@ -211,16 +214,13 @@ std::string TooFewLegsMessage(const PlacementMeasurements& pm, size_t legs) {
                      pm.placement, pm.camera, legs);
 }
 
-// Camera poses from the plane-based joint centres registered onto the a priori base.
-std::vector<Pose6> InitialCameraPoses(const std::vector<PlacementMeasurements>& measurements, const PerLeg<Vec3>& A_id,
-                                      double R) {
-  std::vector<Pose6> cameras(measurements.size());
-  for (size_t c = 0; c < measurements.size(); ++c) {
-    const JointCentrePairs pairs = PlaneJointCentres(measurements[c], A_id, R);
-    if (pairs.A_in_base.size() < 3) throw InputError(TooFewLegsMessage(measurements[c], pairs.A_in_base.size()));
-    cameras[c] = ToPose6(BestRigidMotion(pairs.A_in_base, pairs.A_in_camera));
-  }
-  return cameras;
+// A placement's camera pose from its plane-based joint centres registered onto the a priori base;
+// nothing when fewer than 3 legs give a centre (how many do in *legs).
+std::optional<Pose6> PlaceCamera(const PlacementMeasurements& pm, const PerLeg<Vec3>& A_id, double R, size_t* legs) {
+  const JointCentrePairs pairs = PlaneJointCentres(pm, A_id, R);
+  *legs = pairs.A_in_base.size();
+  if (*legs < 3) return std::nullopt;
+  return ToPose6(BestRigidMotion(pairs.A_in_base, pairs.A_in_camera));
 }
 
 // Effector poses, one per platform pose, from the mean readings by FK of the a priori model.
@@ -422,16 +422,30 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
 // The unknowns at `platform`'s plates and offsets, camera poses from the plane-based joint centres,
 // effector poses by its forward kinematics: ml's start (the a priori model) and, on exact outlines
 // with the truth, the truth itself (the bound's linearisation point).
-MlState StartingState(const std::vector<PlacementMeasurements>& measurements, const Platform& platform) {
+MlState StartingState(const std::vector<PlacementMeasurements>& measurements, const Platform& platform,
+                      std::vector<Pose6> cameras) {
   const IdentificationParameters p = ParametersFromPlatform(platform);
   MlState st;
   st.R = platform.leg().radius_m;
   st.base = PlateParametersFromJoints(p.A_in_base_id());
   st.eff = PlateParametersFromJoints(p.B_in_effector_id());
   for (size_t j = 0; j < 6; ++j) st.q0[j] = p.q0_m()[j];
-  st.cameras = InitialCameraPoses(measurements, p.A_in_base_id(), st.R);
+  st.cameras = std::move(cameras);
   InitialEffectorPoses(measurements, p, platform, &st);
   return st;
+}
+
+// The same with every camera placed (InputError naming a placement that cannot be).
+MlState StartingState(const std::vector<PlacementMeasurements>& measurements, const Platform& platform) {
+  const PerLeg<Vec3> A_id = ParametersFromPlatform(platform).A_in_base_id();
+  std::vector<Pose6> cameras;
+  for (const PlacementMeasurements& pm : measurements) {
+    size_t legs = 0;
+    const std::optional<Pose6> camera = PlaceCamera(pm, A_id, platform.leg().radius_m, &legs);
+    if (!camera) throw InputError(TooFewLegsMessage(pm, legs));
+    cameras.push_back(*camera);
+  }
+  return StartingState(measurements, platform, std::move(cameras));
 }
 
 // The bound's problem: covariance weights as given (variance factor 1), no robust loss.
@@ -453,18 +467,27 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   BundleAdjustmentSummary s;
   // A placement whose camera cannot be placed (fewer than 3 legs over enough poses) is left out, and said;
   // the others calibrate (the rank in the summary says whether every parameter is still determined).
-  std::vector<PlacementMeasurements> kept;
-  const PerLeg<Vec3> A_id = ParametersFromPlatform(a_priori).A_in_base_id();
-  for (const PlacementMeasurements& pm : measurements) {
-    const size_t legs = PlaneJointCentres(pm, A_id, a_priori.leg().radius_m).A_in_base.size();
-    if (legs >= 3) kept.push_back(pm);
-    else s.placements_left_out.push_back({pm.placement, pm.camera, static_cast<int>(legs)});
-  }
   if (measurements.empty()) throw InputError("method ml: no placement has observations");
-  if (kept.empty())
+  const PerLeg<Vec3> A_id = ParametersFromPlatform(a_priori).A_in_base_id();
+  std::vector<Pose6> cameras;
+  std::vector<size_t> placed;
+  for (size_t c = 0; c < measurements.size(); ++c) {
+    size_t legs = 0;
+    if (const std::optional<Pose6> camera = PlaceCamera(measurements[c], A_id, a_priori.leg().radius_m, &legs)) {
+      cameras.push_back(*camera);
+      placed.push_back(c);
+    } else {
+      s.placements_left_out.push_back({measurements[c].placement, measurements[c].camera, static_cast<int>(legs)});
+    }
+  }
+  if (cameras.empty())
     throw InputError(TooFewLegsMessage(measurements.front(), static_cast<size_t>(s.placements_left_out.front().legs)) +
                      (measurements.size() > 1 ? " (and so does every other placement)" : ""));
-  MlState st = StartingState(kept, a_priori);
+  std::vector<PlacementMeasurements> subset;  // a copy only when some placement is left out
+  if (!s.placements_left_out.empty())
+    for (size_t c : placed) subset.push_back(measurements[c]);
+  const std::vector<PlacementMeasurements>& kept = s.placements_left_out.empty() ? measurements : subset;
+  MlState st = StartingState(kept, a_priori, std::move(cameras));
   s.placements = static_cast<int>(kept.size());
   s.poses = static_cast<int>(st.effectors.size());
   // Three passes: the plane sigma and variance factor of the first are guesses (whitening at the a priori

@@ -90,6 +90,7 @@ struct PlacementLeftOut {
   int placement = 0;
   std::string camera;
   int legs = 0;  // legs seen over enough poses
+  std::string Describe() const;  // "placement 4 (cam5) left out: it sees 2 legs over enough poses, ..."
 };
 
 struct BundleAdjustmentSummary {

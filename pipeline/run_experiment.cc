@@ -212,9 +212,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
     LogDebug("{}", m.calibration.FullReport());
     if (m.calibration.ml)
       for (const PlacementLeftOut& p : m.calibration.ml->placements_left_out)
-        LogInfo("run: warning: method {}: placement {} ({}) left out: it sees {} legs over enough poses, at least 3 "
-                "place its camera",
-                method, p.placement, p.camera, p.legs);
+        LogInfo("run: warning: method {}: {}", method, p.Describe());
     if (m.calibration.ml && !free_fit) free_fit = *m.calibration.ml;
     if (!free_fit) {
       try {

@@ -401,8 +401,9 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const Vec2 end0 = 0.5 * (leg.segments_px[0][0] + leg.segments_px[1][0]);
       const Vec2 end1 = 0.5 * (leg.segments_px[0][1] + leg.segments_px[1][1]);
       const double len = (end1 - end0).norm();
-      const double t_margin = len > 2.0 * o.end_margin_px && !o.model_free ? o.end_margin_px / len : 0.5;
-      for (const double t : {t_margin, 0.5, 1.0 - t_margin}) {
+      std::vector<double> where = {0.5};  // fractions of the way from end0 to end1
+      if (!o.model_free && len > 2.0 * o.end_margin_px) where = {o.end_margin_px / len, 0.5, 1.0 - o.end_margin_px / len};
+      for (const double t : where) {
         const Vec2 p = end0 + t * (end1 - end0);
         const double predicted = width(leg.lines_px[0], leg.lines_px[1], p);
         const double measured = width(obs.lines[0].line, obs.lines[1].line, p);
