@@ -10,6 +10,7 @@
 #include "scenes/default_scene.h"
 #include "scenes/kinematics.h"
 #include "vision/prediction.h"
+#include "vision/subpixel_edges.h"
 
 namespace sgcal {
 namespace {
@@ -43,6 +44,22 @@ void BM_CannyAlone(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CannyAlone)->Unit(benchmark::kMillisecond);
+
+// The detector's stages alone: the edge pass (smoothing, gradient, Canny, subpixel) with its noise
+// statistics, and the image noise estimate.
+void BM_DetectEdges(benchmark::State& state) {
+  EdgeStats stats;
+  for (auto _ : state) {
+    auto edges = DetectEdges(F().grey, EdgeOptions{}, &stats);
+    benchmark::DoNotOptimize(edges.data());
+  }
+}
+BENCHMARK(BM_DetectEdges)->Unit(benchmark::kMillisecond);
+
+void BM_ImageNoiseSigma(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(ImageNoiseSigma(F().grey));
+}
+BENCHMARK(BM_ImageNoiseSigma)->Unit(benchmark::kMillisecond);
 
 void BM_DetectLegs(benchmark::State& state, DetectorKind kind) {
   DetectorOptions o;

@@ -109,9 +109,13 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, double leg_l
     ob.M_ls = Vec3(M_ls.x() + o.noise.x_mls_m * nx, 0.0, M_ls.z() + o.noise.z_mls_m * nz);
     ob.M_ls_covariance = Vec3(o.noise.x_mls_m, 0.0, o.noise.z_mls_m).cwiseAbs2().asDiagonal();
   }
-  // Outlines consistent with the noisy axis (u, chosen M), for complete files.
-  if (const auto img = ProjectLeg(cam.intrinsics, ob.M(o.calibration.axis_point), ob.u_camera,
-                                  radius_m, -0.01, 0.01)) {
+  // Outlines consistent with the noisy axis (u, chosen M), for complete files. The planes depend on the
+  // line alone; the section projected is the one nearest the leg's middle, in front of the camera, since
+  // M itself need not be (M_ls, where the axis crosses the camera's y = 0 plane, is behind a camera that
+  // looks down on the legs).
+  const Vec3& M_chosen = ob.M(o.calibration.axis_point);
+  const double t_middle = (A + 0.5 * leg_length_m * u - M_chosen).dot(ob.u_camera);
+  if (const auto img = ProjectLeg(cam.intrinsics, M_chosen, ob.u_camera, radius_m, t_middle - 0.01, t_middle + 0.01)) {
     ob.h_camera = {img->h_camera[0], img->h_camera[1]};
     ob.lines_px = {img->lines_px[0], img->lines_px[1]};
     if (o.outline_bias_rad != 0.0) {
@@ -168,10 +172,12 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
               legs.encoder_m[j] + (noisy ? enc_rng.Uniform(-o.encoder_noise_m, o.encoder_noise_m) : 0.0);
         for (int leg : cam.observed_legs) {
           const size_t j = static_cast<size_t>(leg - 1);
-          f.legs.push_back(NoisyAxis(leg, T_camera_base * A_base[j],
-                                     T_camera_base.linear() * legs.u_in_base[j], legs.length_m[j], cam,
-                                     truth.leg().radius_m, s_psi,
-                                     s_theta, o, axis_rng, noisy));
+          LegAxisObservation ob = NoisyAxis(leg, T_camera_base * A_base[j], T_camera_base.linear() * legs.u_in_base[j],
+                                            legs.length_m[j], cam, truth.leg().radius_m, s_psi, s_theta, o, axis_rng,
+                                            noisy);
+          // A leg the camera cannot image (its middle behind the camera, or the camera inside it) is not
+          // observed; its noise is drawn all the same, so the other legs' draws do not depend on it.
+          if (!ob.h_camera.empty()) f.legs.push_back(std::move(ob));
         }
         set.frames.push_back(std::move(f));
       }

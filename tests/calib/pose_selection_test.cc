@@ -71,5 +71,44 @@ TEST(PoseSelectionTest, BeatsThePaperPlanOnTheBound) {
   EXPECT_THROW(SelectPoses(DefaultScene(), 1, bad), InputError);
 }
 
+// Cameras that look down on the legs from 1 m (the built-in scene's, raised): the paper's axis point
+// M_ls (where the axis crosses the camera's y = 0 plane) then lies behind the camera, yet every leg is
+// imaged, so every simulated observation carries its two outline planes, tangent to the true cylinder
+// (h_i.A = eps_i R at the leg's base joint), and plan-poses plans on them. Before, the planes were
+// projected around M_ls and went missing, and plan-poses failed on "no outline normals".
+TEST(PoseSelectionTest, CamerasLookingDownOnTheLegsStillGiveEveryLegsOutlines) {
+  Scene scene = DefaultScene();
+  for (Camera& cam : scene.cameras) {
+    const Vec3 eye = cam.T_base_camera.translation();
+    const auto T = LookAt(Vec3(eye.x(), eye.y(), 1.0), Vec3(0.0, 0.0, 0.15), Vec3::UnitZ());
+    ASSERT_TRUE(T.has_value());
+    cam.T_base_camera = *T;
+  }
+  SimulationOptions o;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 7);
+  const ObservationSet obs = ExactObservations(scene, poses, o);
+  const double R = scene.platform.leg().radius_m;
+  int behind = 0, legs = 0;
+  for (const FrameObservation& f : obs.frames) {
+    const Camera& cam = scene.cameras[static_cast<size_t>(f.camera_placement)];
+    EXPECT_EQ(f.legs.size(), cam.observed_legs.size()) << f.id;
+    for (const LegAxisObservation& leg : f.legs) {
+      ++legs;
+      if (leg.M_ls && leg.M_ls->z() <= 0.0) ++behind;
+      ASSERT_EQ(leg.h_camera.size(), 2u) << f.id << " leg " << leg.leg;
+      const Vec3 A_camera = cam.T_camera_base() * scene.platform.A_in_base(leg.leg - 1);
+      EXPECT_NEAR(leg.h_camera[0].dot(A_camera), R, 1e-9) << f.id << " leg " << leg.leg;
+      EXPECT_NEAR(leg.h_camera[1].dot(A_camera), -R, 1e-9) << f.id << " leg " << leg.leg;
+    }
+  }
+  EXPECT_GT(behind, 0) << legs << " legs";  // the case this is about
+  PoseSelectionOptions plan;
+  plan.count = 15;
+  plan.candidates = 200;
+  const PoseSelectionResult r = SelectPoses(scene, 7, plan);
+  EXPECT_EQ(r.poses.size(), 15u);
+  EXPECT_LT(r.GeometricMeanStd(), r.ReferenceGeometricMeanStd());
+}
+
 }  // namespace
 }  // namespace sgcal
