@@ -562,8 +562,7 @@ std::map<int, Eigen::MatrixXd> PoseInformation(const std::vector<PlacementMeasur
     BundleAdjustmentSummary s;
     std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
     AddResiduals(measurements, o, 20e-6, 1.0, st, problem, &s, &whitened, k);
-    if (s.whitened_observations * 4 != s.plane_residuals)
-      throw InputError(fmt::format("pose information: pose {} has observations without a covariance", k));
+    if (s.whitened_observations * 4 != s.plane_residuals) continue;  // an observation without a usable covariance
     // Columns: base 12, effector plate 12, q0 6, every camera 6 (zero where the pose has none), this effector 6.
     std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.q0.data()};
     std::vector<int> offsets = {0, 12, 24};

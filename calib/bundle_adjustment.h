@@ -133,8 +133,9 @@ BundleAdjustmentSummary CramerRaoBound(const std::vector<PlacementMeasurements>&
 // whitened residuals give on (the 30 parameters, then every camera pose as
 // angle-axis + translation), size 30 + 6 L, its own effector pose eliminated
 // (Schur complement). Information adds over poses; BoundFromInformation
-// eliminates the cameras from a sum. InputError when an observation has no
-// covariance.
+// eliminates the cameras from a sum. A pose with an observation whose
+// covariance cannot whiten its residuals (none, or a condition worse than
+// 1e12: a leg seen nearly end-on) is left out of the map.
 std::map<int, Eigen::MatrixXd> PoseInformation(const std::vector<PlacementMeasurements>& measurements,
                                                const Platform& platform, double encoder_sigma_m);
 

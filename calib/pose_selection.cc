@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 
 #include <Eigen/Cholesky>
@@ -32,19 +33,17 @@ double LogDetIndex(const Eigen::MatrixXd& F) {
   return 2.0 * (La.diagonal().array().log().sum() - Lc.diagonal().array().log().sum());
 }
 
-// Per pose information of `poses` under the options' noise model, in pose order.
-std::vector<Eigen::MatrixXd> Informations(const Scene& scene, const std::vector<Iso3>& poses,
-                                          const PoseSelectionOptions& o) {
+// Per pose information of `poses` under the options' noise model, in pose order; nothing for a pose that
+// no placement sees or whose observations cannot be weighted (PoseInformation).
+std::vector<std::optional<Eigen::MatrixXd>> Informations(const Scene& scene, const std::vector<Iso3>& poses,
+                                                         const PoseSelectionOptions& o) {
   const ObservationSet obs = ExactObservations(scene, poses, o.noise);
   const double encoder_sigma_m = std::max(o.noise.encoder_noise_m / std::sqrt(3.0), 1e-8);
   const auto info = PoseInformation(GroupByPose(obs, o.noise.calibration.axis_point, "planned observations"),
                                     scene.platform, encoder_sigma_m);
-  std::vector<Eigen::MatrixXd> out;
-  for (size_t k = 0; k < poses.size(); ++k) {
-    const auto it = info.find(static_cast<int>(k));
-    if (it == info.end()) throw InputError(fmt::format("plan-poses: no placement sees pose {}", k));
-    out.push_back(it->second);
-  }
+  std::vector<std::optional<Eigen::MatrixXd>> out(poses.size());
+  for (size_t k = 0; k < poses.size(); ++k)
+    if (const auto it = info.find(static_cast<int>(k)); it != info.end()) out[k] = it->second;
   return out;
 }
 
@@ -86,7 +85,21 @@ PoseSelectionResult SelectPoses(const Scene& scene, std::uint64_t seed, const Po
         candidates.push_back(T);
     ++stream;
   }
-  const std::vector<Eigen::MatrixXd> info = Informations(scene, candidates, o);
+  std::vector<Eigen::MatrixXd> info;
+  {  // a candidate without information (no placement sees it, or a leg seen end-on) is not a candidate
+    std::vector<Iso3> usable;
+    auto all = Informations(scene, candidates, o);
+    for (size_t c = 0; c < candidates.size(); ++c)
+      if (all[c]) {
+        usable.push_back(candidates[c]);
+        info.push_back(std::move(*all[c]));
+      }
+    if (static_cast<int>(usable.size()) < o.count)
+      throw RunError(fmt::format("plan-poses: {} of {} candidate poses are seen with usable covariances, fewer than "
+                                 "the {} asked for",
+                                 usable.size(), candidates.size(), o.count));
+    candidates.swap(usable);
+  }
   const long n = info.front().rows();
   double mean_diag = 0.0;
   for (const Eigen::MatrixXd& I : info) mean_diag += I.diagonal().mean() / static_cast<double>(info.size());
@@ -150,9 +163,14 @@ PoseSelectionResult SelectPoses(const Scene& scene, std::uint64_t seed, const Po
   paper.kind = PosePlan::Kind::kExtremeLegLengths;
   paper.count = o.count;
   paper.workspace = scene.pose_plan.workspace;
-  const std::vector<Eigen::MatrixXd> ref_info = Informations(scene, ResolvePosePlan(platform, paper, seed), o);
   Eigen::MatrixXd ref = Eigen::MatrixXd::Zero(n, n);
-  for (const Eigen::MatrixXd& I : ref_info) ref += I;
+  const auto ref_info = Informations(scene, ResolvePosePlan(platform, paper, seed), o);
+  for (size_t k = 0; k < ref_info.size(); ++k) {
+    if (!ref_info[k])
+      throw InputError(fmt::format("plan-poses: pose {} of the paper's plan has no usable observation (no placement "
+                                   "sees it, or a leg is seen end-on)", k));
+    ref += *ref_info[k];
+  }
   const auto ref_std = BoundFromInformation(ref, &r.reference_log_det);
   if (ref_std) r.reference_std_m = *ref_std;
   return r;

@@ -42,6 +42,25 @@ TEST(PoseSelectionTest, PoseInformationAddsUpToTheBound) {
   }
 }
 
+// A pose with an observation that cannot be weighted (no covariance, as for a leg seen end-on, whose
+// covariance is singular) gives no information entry, and the others are unchanged; before, the whole
+// plan failed on it (plan-poses on cameras 1 m up: candidate 1659 of 3000).
+TEST(PoseSelectionTest, APoseWithAnUnweightableObservationIsLeftOut) {
+  Scene scene = DefaultScene();
+  SimulationOptions o;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 2);
+  auto grouped = GroupByPose(ExactObservations(scene, poses, o), AxisPoint::kLs, "test");
+  const double sigma_q = o.encoder_noise_m / std::sqrt(3.0);
+  const auto all = PoseInformation(grouped, scene.platform, sigma_q);
+  ASSERT_EQ(all.size(), poses.size());
+  for (PoseMeasurement& p : grouped[1].poses)
+    if (p.pose_index == 3) p.legs[1]->has_h_covariance = false;
+  const auto some = PoseInformation(grouped, scene.platform, sigma_q);
+  EXPECT_EQ(some.size(), poses.size() - 1);
+  EXPECT_EQ(some.count(3), 0u);
+  for (const auto& [k, I] : some) EXPECT_LT((I - all.at(k)).norm(), 1e-9 * all.at(k).norm()) << "pose " << k;
+}
+
 double GeometricMean(const std::array<double, kNumParameters>& v) {
   double s = 0.0;
   for (double x : v) s += std::log(x);
