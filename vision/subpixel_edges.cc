@@ -46,20 +46,30 @@ double ImageNoiseSigma(const cv::Mat& image32f) {
 }
 
 std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& o, EdgeStats* stats) {
+  cv::Mat input;  // the image itself when it is already CV_32F (not modified)
+  if (image.type() == CV_32F) input = image;
+  else image.convertTo(input, CV_32F);
+  const double image_noise = stats ? ImageNoiseSigma(input) : 0.0;
   cv::Mat f;
-  image.convertTo(f, CV_32F);
-  const double image_noise = stats ? ImageNoiseSigma(f) : 0.0;
   if (o.sigma_px > 0.0) {
     const int r = static_cast<int>(std::ceil(3.0 * o.sigma_px));
-    cv::GaussianBlur(f, f, cv::Size(2 * r + 1, 2 * r + 1), o.sigma_px, o.sigma_px, cv::BORDER_REPLICATE);
+    cv::GaussianBlur(input, f, cv::Size(2 * r + 1, 2 * r + 1), o.sigma_px, o.sigma_px, cv::BORDER_REPLICATE);
+  } else {
+    f = input;
   }
-  // Central differences (Devernay uses them rather than Sobel).
+  // Central differences (Devernay uses them rather than Sobel); zero on the border.
   cv::Mat gx(f.size(), CV_32F, cv::Scalar(0)), gy(f.size(), CV_32F, cv::Scalar(0));
-  for (int v = 1; v + 1 < f.rows; ++v)
+  for (int v = 1; v + 1 < f.rows; ++v) {
+    const float* above = f.ptr<float>(v - 1);
+    const float* row = f.ptr<float>(v);
+    const float* below = f.ptr<float>(v + 1);
+    float* dx = gx.ptr<float>(v);
+    float* dy = gy.ptr<float>(v);
     for (int u = 1; u + 1 < f.cols; ++u) {
-      gx.at<float>(v, u) = 0.5f * (f.at<float>(v, u + 1) - f.at<float>(v, u - 1));
-      gy.at<float>(v, u) = 0.5f * (f.at<float>(v + 1, u) - f.at<float>(v - 1, u));
+      dx[u] = 0.5f * (row[u + 1] - row[u - 1]);
+      dy[u] = 0.5f * (below[u] - above[u]);
     }
+  }
   cv::Mat mag;
   cv::magnitude(gx, gy, mag);
   double low = o.low_threshold, high = o.high_threshold, gradient_noise = 0.0;
