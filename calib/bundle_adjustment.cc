@@ -5,7 +5,6 @@
 #include <limits>
 #include <map>
 #include <set>
-#include <tuple>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -117,14 +116,12 @@ const char* ToString(PlaneWeighting w) {
     case PlaneWeighting::kAuto: return "auto";
     case PlaneWeighting::kCovariance: return "covariance";
     case PlaneWeighting::kIsotropic: return "isotropic";
-    case PlaneWeighting::kMixed: return "mixed";
   }
   return "?";
 }
 
 std::optional<PlaneWeighting> ParsePlaneWeighting(const std::string& name) {
-  for (PlaneWeighting w : {PlaneWeighting::kAuto, PlaneWeighting::kCovariance, PlaneWeighting::kIsotropic,
-                           PlaneWeighting::kMixed})
+  for (PlaneWeighting w : {PlaneWeighting::kAuto, PlaneWeighting::kCovariance, PlaneWeighting::kIsotropic})
     if (name == ToString(w)) return w;
   return std::nullopt;
 }
@@ -254,9 +251,10 @@ void InitialEffectorPoses(const std::vector<PlacementMeasurements>& measurements
 // Chi-square median with 4 degrees of freedom: the variance factor's robust reference.
 constexpr double kChi2Median4 = 3.356694;
 
-// G Cov(h) G^T, the covariance of one leg observation's four plane residuals at the state's joints.
-Eigen::Matrix4d PlaneResidualCovariance(const AxisMeasurement& m, int joint, const Pose6& camera, const Pose6& effector,
-                                        const MlState& st) {
+// W = L^-1 with L L^T = G Cov(h) G^T, the covariance of one leg observation's
+// four plane residuals at the state's joints; nothing when it is not positive definite.
+std::optional<Eigen::Matrix4d> WhiteningMatrix(const AxisMeasurement& m, int joint, const Pose6& camera,
+                                               const Pose6& effector, const MlState& st) {
   double a[3], ac[3], b[3], bb[3], bc[3];
   PairDistanceResidual::Joint(st.base.data(), joint, a);
   ceres::AngleAxisRotatePoint(camera.data(), a, ac);
@@ -271,15 +269,7 @@ Eigen::Matrix4d PlaneResidualCovariance(const AxisMeasurement& m, int joint, con
   G.block<1, 3>(1, 0) = B.transpose();
   G.block<1, 3>(2, 3) = A.transpose();
   G.block<1, 3>(3, 3) = B.transpose();
-  return G * m.h_covariance * G.transpose();
-}
-
-// W = L^-1 with L L^T = C + sigma_sys^2 I, C = PlaneResidualCovariance; nothing when it is not positive definite.
-std::optional<Eigen::Matrix4d> WhiteningMatrix(const AxisMeasurement& m, int joint, const Pose6& camera,
-                                               const Pose6& effector, const MlState& st, double s0 = 1.0,
-                                               double sigma_sys = 0.0) {
-  const Eigen::Matrix4d C = s0 * s0 * PlaneResidualCovariance(m, joint, camera, effector, st) +
-                            sigma_sys * sigma_sys * Eigen::Matrix4d::Identity();
+  const Eigen::Matrix4d C = G * m.h_covariance * G.transpose();
   Eigen::LLT<Eigen::Matrix4d> llt(C);
   if (llt.info() != Eigen::Success) return std::nullopt;
   const Eigen::Matrix4d W = llt.matrixL().solve(Eigen::Matrix4d::Identity());
@@ -294,16 +284,9 @@ std::optional<Eigen::Matrix4d> WhiteningMatrix(const AxisMeasurement& m, int joi
 // Both outline planes of every leg observation (each through the base and
 // the effector joint centre, eq. 5), whitened per observation where it has a
 // covariance (weights at the state on entry), and every pose's six leg lengths.
-bool Whitens(const BundleAdjustmentOptions& o, const AxisMeasurement& m) {
-  return (o.weighting == PlaneWeighting::kCovariance || o.weighting == PlaneWeighting::kMixed ||
-          (o.weighting == PlaneWeighting::kAuto && !m.from_detector)) &&
-         m.has_h_covariance;
-}
-
 void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const BundleAdjustmentOptions& o,
                   double sigma_plane, double s0, MlState& st, ceres::Problem& problem, BundleAdjustmentSummary* s,
-                  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>* whitened, int only_pose = -1,
-                  double sigma_sys = 0.0) {
+                  std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>>* whitened, int only_pose = -1) {
   s->plane_residuals = s->length_residuals = s->whitened_observations = 0;
   whitened->clear();
   for (size_t c = 0; c < measurements.size(); ++c)
@@ -311,11 +294,11 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
       for (int j = 1; j <= 6; ++j)
         if (const auto& m = p.legs[static_cast<size_t>(j - 1)]; m && (only_pose < 0 || p.pose_index == only_pose)) {
           Pose6& effector = st.effectors[p.pose_index];
-          const bool mixed = o.weighting == PlaneWeighting::kMixed;
-          if (Whitens(o, *m))
-            if (const auto W = mixed ? WhiteningMatrix(*m, j, st.cameras[c], effector, st, s0, sigma_sys)
-                                     : WhiteningMatrix(*m, j, st.cameras[c], effector, st)) {
-              ceres::CostFunction* cost = LegPlanesResidual::Create(j, m->h, st.R, mixed ? *W : *W / s0);
+          const bool whiten = o.weighting == PlaneWeighting::kCovariance ||
+                              (o.weighting == PlaneWeighting::kAuto && !m->from_detector);
+          if (whiten && m->has_h_covariance)
+            if (const auto W = WhiteningMatrix(*m, j, st.cameras[c], effector, st)) {
+              ceres::CostFunction* cost = LegPlanesResidual::Create(j, m->h, st.R, *W / s0);
               std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias};
               problem.AddResidualBlock(cost, MakeLoss(o.loss, 2.0 * o.loss_scale), blocks);
               whitened->push_back({cost, blocks});
@@ -358,58 +341,6 @@ double VarianceFactor(const std::vector<std::pair<ceres::CostFunction*, std::vec
   if (norms.empty()) return s0;
   std::nth_element(norms.begin(), norms.begin() + static_cast<long>(norms.size() / 2), norms.end());
   return s0 * std::sqrt(norms[norms.size() / 2] / kChi2Median4);
-}
-
-// PlaneWeighting::kMixed: the variance components (s0, sigma_sys) of C = s0^2 C_obs + sigma_sys^2 I that
-// maximise the likelihood of every whitened observation's four raw plane residuals r under a multivariate
-// Student t (nu = 4 dof: heavy tails for the outlines that are not the leg's),
-//   -log L = sum_i (nu + 4) / 2 log(1 + r_i^T C_i^-1 r_i / nu) + 1/2 log det C_i,
-// by coordinate-wise golden-section search on (log s0, log sigma_sys) from the current values.
-std::pair<double, double> EstimateVarianceComponents(const std::vector<PlacementMeasurements>& measurements,
-                                                     const BundleAdjustmentOptions& o, MlState& st, double s0,
-                                                     double sigma_sys) {
-  std::vector<Eigen::Vector4d> r;
-  std::vector<Eigen::Matrix4d> C;
-  for (size_t c = 0; c < measurements.size(); ++c)
-    for (const PoseMeasurement& p : measurements[c].poses)
-      for (int j = 1; j <= 6; ++j)
-        if (const auto& m = p.legs[static_cast<size_t>(j - 1)]; m && Whitens(o, *m)) {
-          const Pose6& effector = st.effectors[p.pose_index];
-          LegPlanesResidual raw(j, m->h, st.R, Eigen::Matrix4d::Identity());
-          Eigen::Vector4d v;
-          raw(st.base.data(), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias, v.data());
-          r.push_back(v);
-          C.push_back(PlaneResidualCovariance(*m, j, st.cameras[c], effector, st));
-        }
-  if (r.size() < 10) return {s0, sigma_sys};
-  constexpr double nu = 4.0;
-  auto nll = [&](double log_s0, double log_sys) {
-    const double a2 = std::exp(2.0 * log_s0), b2 = std::exp(2.0 * log_sys);
-    double f = 0.0;
-    for (size_t i = 0; i < r.size(); ++i) {
-      const Eigen::Matrix4d Ci = a2 * C[i] + b2 * Eigen::Matrix4d::Identity();
-      Eigen::LLT<Eigen::Matrix4d> llt(Ci);
-      if (llt.info() != Eigen::Success) return HUGE_VAL;
-      const Eigen::Vector4d w = llt.matrixL().solve(r[i]);
-      f += 0.5 * (nu + 4.0) * std::log1p(w.squaredNorm() / nu) +
-           Eigen::Matrix4d(llt.matrixL()).diagonal().array().log().sum();
-    }
-    return f;
-  };
-  double x[2] = {std::log(std::max(s0, 1e-6)), std::log(std::max(sigma_sys, 1e-9))};
-  for (int round = 0; round < 6; ++round)
-    for (int k = 0; k < 2; ++k) {  // golden section on x[k] within +-3 (a factor 20) of its value
-      const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-      double lo = x[k] - 3.0, hi = x[k] + 3.0;
-      auto f = [&](double v) { return k == 0 ? nll(v, x[1]) : nll(x[0], v); };
-      double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo), f1 = f(c1), f2 = f(c2);
-      for (int it = 0; it < 40; ++it) {
-        if (f1 < f2) hi = c2, c2 = c1, f2 = f1, c1 = hi - g * (hi - lo), f1 = f(c1);
-        else lo = c1, c1 = c2, f1 = f2, c2 = lo + g * (hi - lo), f2 = f(c2);
-      }
-      x[k] = 0.5 * (lo + hi);
-    }
-  return {std::exp(x[0]), std::exp(x[1])};
 }
 
 // Unweighted residual RMS per kind into s, and the robust (MAD) spread of the
@@ -563,13 +494,11 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
   // state), the next two use the robust spread of the previous pass's residuals at its solution.
   double sigma_plane = o.fixed_sigma_plane_m > 0.0 ? o.fixed_sigma_plane_m : 20e-6;
   double s0 = o.fixed_variance_factor > 0.0 ? o.fixed_variance_factor : 1.0;
-  const bool mixed = o.weighting == PlaneWeighting::kMixed;
-  double sigma_sys = mixed ? sigma_plane : 0.0;  // kMixed's isotropic component, estimated after each pass
   ceres::Solver::Summary cs;
   std::vector<std::pair<ceres::CostFunction*, std::vector<double*>>> whitened;
   for (int pass = 0; pass < 3; ++pass) {
     ceres::Problem problem;
-    AddResiduals(kept, o, sigma_plane, s0, st, problem, &s, &whitened, -1, sigma_sys);
+    AddResiduals(kept, o, sigma_plane, s0, st, problem, &s, &whitened);
     if (o.hold_parameters)
       for (double* block : {st.base.data(), st.eff.data(), st.q0.data()})
         if (problem.HasParameterBlock(block)) problem.SetParameterBlockConstant(block);
@@ -584,14 +513,11 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     ceres::Solve(so, &problem, &cs);
     s.sigma_plane_m = sigma_plane;
     s.variance_factor = s0;
-    s.sigma_systematic_m = sigma_sys;
     const double mad_sigma = MeasureResiduals(kept, st, &s);
     s.final_cost = cs.final_cost;
     if (pass < 2) {
       if (!(o.fixed_sigma_plane_m > 0.0)) sigma_plane = std::max(mad_sigma, 1e-9);
-      if (mixed) std::tie(s0, sigma_sys) = EstimateVarianceComponents(kept, o, st, s0, sigma_sys);
-      else if (o.estimate_variance_factor && !(o.fixed_variance_factor > 0.0))
-        s0 = std::max(VarianceFactor(whitened, s0), 1e-6);
+      if (o.estimate_variance_factor && !(o.fixed_variance_factor > 0.0)) s0 = std::max(VarianceFactor(whitened, s0), 1e-6);
     }
     if (pass == 2) {
       StepSummary& step = s.solve;

@@ -59,11 +59,8 @@ enum class PlaneWeighting {
                 // random scenes 2 and 3 of the suite 0.55 -> 0.93 mm and 0.069 -> 0.105 mm; docs/calibration.md)
   kCovariance,  // whitened jointly by the covariance the observation carries (isotropic when it carries none)
   kIsotropic,   // every plane residual alike, one robust sigma (sgcal before 2026-12)
-  kMixed,       // covariance s0^2 C_obs + sigma_sys^2 I per observation (C_obs its own, I on its four plane
-                // residuals: the outline error the detector cannot see), s0 and sigma_sys estimated by maximum
-                // likelihood (multivariate Student t, 4 dof) from the previous pass's residuals
 };
-const char* ToString(PlaneWeighting w);  // "auto", "covariance", "isotropic", "mixed"
+const char* ToString(PlaneWeighting w);                                  // "auto", "covariance", "isotropic"
 std::optional<PlaneWeighting> ParsePlaneWeighting(const std::string& name);  // nothing for another word
 
 struct BundleAdjustmentOptions {
@@ -104,7 +101,6 @@ struct BundleAdjustmentSummary {
   double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
   double outline_bias_rad = 0.0;   // b, estimated (0 when not estimated); times f gives pixels
   double variance_factor = 1.0;    // s0 of the whitened residuals (1 when not estimated)
-  double sigma_systematic_m = 0.0; // PlaneWeighting::kMixed: the isotropic component's sigma (0 otherwise)
   double final_cost = 0.0;         // Ceres cost (robust loss included) of the last pass, at these weights
   int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
   int placements = 0, poses = 0, plane_residuals = 0, length_residuals = 0;  // placements used

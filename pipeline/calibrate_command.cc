@@ -115,7 +115,7 @@ void AddCalibrateCommand(CLI::App& app) {
                   "Method ml: weight each leg observation's four plane residuals jointly by the covariance the "
                   "observations carry (covariance), all alike with one robust sigma (isotropic), or auto (the default: "
                   "covariance for simulated observations, isotropic for a detector's; docs/calibration.md)")
-      ->check(CLI::IsMember({"auto", "covariance", "isotropic", "mixed"}));
+      ->check(CLI::IsMember({"auto", "covariance", "isotropic"}));
   cmd->add_flag("--ml-outline-bias", a->ml_outline_bias,
                "Method ml: also estimate one outline bias (the detected outlines sit b |X| inside the silhouette; "
                "reported in urad as outline_bias_rad)");

@@ -82,7 +82,7 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("--ml-weighting", a->ml_weighting,
                   "Method ml's plane residuals: auto (default; here the same as covariance: whitened by the injected "
                   "noise) or isotropic (one robust sigma)")
-      ->check(CLI::IsMember({"auto", "covariance", "isotropic", "mixed"}));
+      ->check(CLI::IsMember({"auto", "covariance", "isotropic"}));
   cmd->add_option("--joint-clearance-um", a->joint_clearance_um,
                   "Inject joint clearance: every joint centre moves within a ball of this radius (um) from pose to "
                   "pose (default 0); the joint-clearance test's detections are reported")
