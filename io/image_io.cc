@@ -1,5 +1,6 @@
 #include "io/image_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -162,6 +163,19 @@ GrayImage ReadGrayImage(const std::string& path) {
   img.bits = spec.format == oiio::TypeDesc::UINT8 ? 8 : 16;
   const size_t pixels = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
   const int channels = spec.nchannels >= 3 ? 3 : 1;
+  if (channels == 1) {  // grey (what sgcal writes): the values as stored, no conversion
+    img.values.resize(pixels);
+    bool read = false;
+    if (img.bits == 8) {
+      std::vector<std::uint8_t> raw8(pixels);
+      read = in->read_image(0, 0, 0, 1, oiio::TypeDesc::UINT8, raw8.data());
+      std::copy(raw8.begin(), raw8.end(), img.values.begin());
+    } else {
+      read = in->read_image(0, 0, 0, 1, oiio::TypeDesc::UINT16, img.values.data());
+    }
+    if (!read) throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
+    return img;
+  }
   std::vector<std::uint16_t> raw(pixels * static_cast<size_t>(channels));
   if (!in->read_image(0, 0, 0, channels, oiio::TypeDesc::UINT16, raw.data()))
     throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
