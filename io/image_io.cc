@@ -162,8 +162,7 @@ GrayImage ReadGrayImage(const std::string& path) {
   img.height = spec.height;
   img.bits = spec.format == oiio::TypeDesc::UINT8 ? 8 : 16;
   const size_t pixels = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
-  const int channels = spec.nchannels >= 3 ? 3 : 1;
-  if (channels == 1) {  // grey (what sgcal writes): the values as stored, no conversion
+  if (spec.nchannels < 3) {  // grey (what sgcal writes; an alpha channel is ignored): the values as stored
     img.values.resize(pixels);
     bool read = false;
     if (img.bits == 8) {
@@ -176,15 +175,14 @@ GrayImage ReadGrayImage(const std::string& path) {
     if (!read) throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
     return img;
   }
-  std::vector<std::uint16_t> raw(pixels * static_cast<size_t>(channels));
-  if (!in->read_image(0, 0, 0, channels, oiio::TypeDesc::UINT16, raw.data()))
+  // Colour: BT.601 luma of the first three channels, read at 16 bits (OIIO rescales 8-bit by 257: undone).
+  std::vector<std::uint16_t> raw(pixels * 3);
+  if (!in->read_image(0, 0, 0, 3, oiio::TypeDesc::UINT16, raw.data()))
     throw InputError(fmt::format("{}: truncated or corrupt image ({})", path, in->geterror()));
   img.values.resize(pixels);
-  // OIIO rescales 8-bit to the 16-bit range: undo it.
   const double scale = img.bits == 8 ? 1.0 / 257.0 : 1.0;
   for (size_t i = 0; i < pixels; ++i) {
-    const double y = channels == 1 ? raw[i]
-                                   : 0.299 * raw[3 * i] + 0.587 * raw[3 * i + 1] + 0.114 * raw[3 * i + 2];
+    const double y = 0.299 * raw[3 * i] + 0.587 * raw[3 * i + 1] + 0.114 * raw[3 * i + 2];
     img.values[i] = static_cast<std::uint16_t>(std::lround(y * scale));
   }
   return img;
