@@ -21,7 +21,7 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
-  bool model_free = false, force = false, fixed_edges = false, step_curvature = false;
+  bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = false;
   int threads = 2;
   double model_error_scale = 3.0;
 };
@@ -32,6 +32,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.model_free = a.model_free;
   o.detector.edges.adaptive = !a.fixed_edges;
   o.detector.step_curvature = a.step_curvature;
+  o.detector.width_rescue = a.width_rescue;
   o.detector.model_error_scale = a.model_error_scale;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
@@ -99,6 +100,10 @@ void AddDetectCommand(CLI::App& app) {
                 "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "
                 "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "
                 "default)");
+  cmd->add_flag("--width-rescue", a->width_rescue,
+                "Model detector: a leg whose outlines are not as far apart as predicted gets a second try, the "
+                "outline that moved farther from its prediction refitted where the other one puts it: more legs on "
+                "varied scenes, some of them less accurate (docs/vision.md; off by default)");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red; "
                                            "predicted outline samples hidden magenta, crowded orange)");
   cmd->add_option("--truth-report", a->truth_report,

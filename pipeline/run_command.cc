@@ -29,7 +29,7 @@ struct RunArgs {
   std::optional<std::uint64_t> seed;
   int shots = 3, samples = 12, threads = 2, accuracy_poses = 10;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
-  bool overlays = false, force = false;
+  bool overlays = false, force = false, width_rescue = false;
 };
 
 void RunRun(const RunArgs& a) {
@@ -43,6 +43,7 @@ void RunRun(const RunArgs& a) {
   RunExperimentOptions o;
   o.methods = ParseEnumList(a.methods, "--methods", "paper and/or ml", ParseCalibrationMethod);
   o.detector = ParseDetectorKind(a.detector);
+  o.width_rescue = a.width_rescue;
   o.axis_point = ParseAxisPoint(a.axis_point);
   o.shading = ParseShading(a.shading);
   o.shots = a.shots;
@@ -131,6 +132,9 @@ void AddRunCommand(CLI::App& app) {
       });
   cmd->add_option("--detector", a->detector, "baseline, devernay or model (the default: devernay refined by a blurred-step fit with shading ramps)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
+  cmd->add_flag("--width-rescue", a->width_rescue,
+                "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "
+                "detect --width-rescue; off by default)");
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));

@@ -156,6 +156,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   WriteTextFileAtomic(File(out_dir, "a_priori.yaml"), SceneToYaml(a_priori));
   DetectDatasetOptions det;
   det.detector.kind = o.detector;
+  det.detector.width_rescue = o.width_rescue;
   det.threads = o.threads;
   if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
   t0 = std::chrono::steady_clock::now();
@@ -175,6 +176,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"scene", scene.name},
               {"seed", scene.seed},
               {"detector", ToString(o.detector)},
+              {"width_rescue", o.width_rescue},
               {"axis_point", ToString(o.axis_point)},
               {"shots", o.shots},
               {"samples_per_pixel", o.samples_per_pixel},

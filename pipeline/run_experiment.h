@@ -34,6 +34,7 @@ namespace sgcal {
 struct RunExperimentOptions {
   std::vector<CalibrationMethod> methods = {CalibrationMethod::kMaximumLikelihood, CalibrationMethod::kPaper};
   DetectorKind detector = DetectorKind::kModelStep;
+  bool width_rescue = false;  // DetectorOptions::width_rescue
   AxisPoint axis_point = AxisPoint::kLs;
   Shading shading = Shading::kPhotoreal;
   int shots = 3;

@@ -93,6 +93,7 @@ def main():
     ap.add_argument("--samples", type=int, default=12)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--methods", default="ml", help="sgcal run --methods (default ml: the targets are method ml's)")
+    ap.add_argument("--width-rescue", action="store_true", help="sgcal run --width-rescue (docs/vision.md)")
     a = ap.parse_args()
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"suite: --out {a.out}: not empty; give a new folder")
@@ -110,7 +111,8 @@ def main():
         t0 = time.monotonic()
         proc = subprocess.run([a.sgcal, "run", "--scene", scene, "--out", run_dir, "--shots", str(a.shots),
                                "--samples", str(a.samples), "--threads", str(a.threads),
-                               "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods],
+                               "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
+                              + (["--width-rescue"] if a.width_rescue else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:

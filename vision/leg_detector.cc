@@ -293,6 +293,43 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     return grey;
   };
   const Eigen::Matrix3d Kt = k.K().transpose();
+  // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
+  auto inside_of = [](const PredictedLeg& leg, size_t i) {
+    return Vec2(0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]));
+  };
+  // Outline i refined by the step fit (step_fit.h) from `initial` over its measured stretch and clear samples.
+  auto refine_line = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& initial) {
+    const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+    const Vec2 dir = (s1 - s0).normalized();
+    const double len = (s1 - s0).norm();
+    const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+    const auto& clearance = leg.clearance[i];
+    const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
+    const Vec2 inside = inside_of(leg, i);
+    const int inside_side = !o.step_curvature ? 0
+                            : initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
+    return RefineLineByStepFit(ideal_grey(), initial, from, to, o.step,
+                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable, inside_side);
+  };
+  // What the profiles' model does not explain (their residual beyond the image noise), as an offset:
+  // misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
+  auto add_model_error = [&](const StepFit& step, LineFit* f) {
+    const double noise = edge_stats.image_noise;
+    const double misfit = std::sqrt(std::max(0.0, step.rms_grey * step.rms_grey - noise * noise));
+    const double slope = step.jump_grey * 0.3989422804014327 / std::max(step.blur_px, 0.3);
+    if (o.model_error_scale > 0.0 && slope > 0.0) {
+      f->sigma_offset_px = std::hypot(f->sigma_offset_px, o.model_error_scale * misfit / slope);
+      f->covariance(1, 1) = f->sigma_offset_px * f->sigma_offset_px;
+    }
+  };
+  // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
+  auto orient = [&](const PredictedLeg& leg, size_t i, LineFit* f) {
+    const Vec2 inside = inside_of(leg, i);
+    const Eigen::Vector3d& pred = leg.lines_px[i];
+    const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
+    const double fit_side = f->line.x() * inside.x() + f->line.y() * inside.y() + f->line.z();
+    if (pred_side * fit_side < 0.0) f->line = -f->line;
+  };
   std::vector<LegObservation> out;
   for (const PredictedLeg& predicted_leg : legs) {
     LegObservation obs;
@@ -357,33 +394,13 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         break;
       }
       LineFit f = *fit;
-      // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
-      const Vec2 inside = 0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]);
       if (refine) {
-        const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-        const auto& clearance = leg.clearance[i];
-        const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
-        const int inside_side = !o.step_curvature ? 0
-                                : f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z() > 0.0 ? 1 : -1;
-        if (const auto step = RefineLineByStepFit(ideal_grey(), f.line, from, to, o.step,
-                                                  clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
-                                                  inside_side)) {
+        if (const auto step = refine_line(leg, i, f.line)) {
           f.line = step->line;
-          // What the profiles' model does not explain (their residual beyond the image noise), as an
-          // offset: misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
-          const double noise = edge_stats.image_noise;
-          const double misfit = std::sqrt(std::max(0.0, step->rms_grey * step->rms_grey - noise * noise));
-          const double slope = step->jump_grey * 0.3989422804014327 / std::max(step->blur_px, 0.3);
-          if (o.model_error_scale > 0.0 && slope > 0.0) {
-            f.sigma_offset_px = std::hypot(f.sigma_offset_px, o.model_error_scale * misfit / slope);
-            f.covariance(1, 1) = f.sigma_offset_px * f.sigma_offset_px;
-          }
+          add_model_error(*step, &f);
         }
       }
-      // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
-      const double pred_side = pred.x() * inside.x() + pred.y() * inside.y() + pred.z();
-      const double fit_side = f.line.x() * inside.x() + f.line.y() * inside.y() + f.line.z();
-      if (pred_side * fit_side < 0.0) f.line = -f.line;
+      orient(leg, i, &f);
       obs.lines[i] = f;
       obs.edge_points[i] = std::move(points);
       obs.h_camera[i] = (Kt * f.line).normalized();
@@ -403,15 +420,80 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const double len = (end1 - end0).norm();
       std::vector<double> where = {0.5};  // fractions of the way from end0 to end1
       if (!o.model_free && len > 2.0 * o.end_margin_px) where = {o.end_margin_px / len, 0.5, 1.0 - o.end_margin_px / len};
-      for (const double t : where) {
-        const Vec2 p = end0 + t * (end1 - end0);
-        const double predicted = width(leg.lines_px[0], leg.lines_px[1], p);
-        const double measured = width(obs.lines[0].line, obs.lines[1].line, p);
-        if (std::abs(measured - predicted) > o.max_width_error_px) {
-          miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
-          break;
+      auto width_consistent = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
+        for (const double t : where) {
+          const Vec2 p = end0 + t * (end1 - end0);
+          if (std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)) > o.max_width_error_px) return false;
+        }
+        return true;
+      };
+      bool consistent = width_consistent(obs.lines[0].line, obs.lines[1].line);
+      if (!consistent && refine && o.width_rescue && !o.model_free) {
+        // One outline locked onto another edge (a shadow, a leg behind, the shading inside a leg lit from one
+        // side). The outline that moved farther from its prediction (at the middle or either end of the
+        // stretch) is the suspect: the a priori model is off by about as much for both outlines, an outline on
+        // another edge by more. It is refitted by the step fit alone, started where the other, measured outline
+        // puts it (its prediction moved as the other outline moved from its own), and kept when the step is
+        // there (its height at least 5x the image noise), the step model explains the profiles (residual RMS
+        // at most 2x the noise), the band's edge points support it as they must a first fit (min_points of
+        // them within 1 px: a refit placed by a wrong other outline lands on the floor's texture or the
+        // leg's shading, where few edge points line up) and the pair then has the predicted width. Refitting either outline instead
+        // finds more legs on the generalisation suite but keeps some whose *other* outline was the wrong one
+        // (a highlight's edge inside the leg, 4-6 px off): docs/vision.md.
+        auto moved_from_prediction = [&](size_t i) {
+          double worst = 0.0;
+          for (const double t : where) {
+            const Vec2 p = end0 + t * (end1 - end0);
+            const Vec2 ni(leg.lines_px[i].x(), leg.lines_px[i].y());
+            const Vec2 q = p - (ni.dot(p) + leg.lines_px[i].z()) * ni;  // on outline i's prediction
+            worst = std::max(worst, std::abs(obs.lines[i].line.dot(Eigen::Vector3d(q.x(), q.y(), 1.0))));
+          }
+          return worst;
+        };
+        const size_t j = moved_from_prediction(0) >= moved_from_prediction(1) ? 0 : 1;  // the suspect
+        const size_t i = 1 - j;
+        const Eigen::Vector3d& Pi = leg.lines_px[i];
+        const Eigen::Vector3d& Li = obs.lines[i].line;  // oriented as Pi (the inside on the same side)
+        const Vec2 ni(Pi.x(), Pi.y());
+        std::array<Vec2, 2> moved;
+        for (size_t e = 0; e < 2; ++e) {
+          const Vec2 p = leg.segments_px[j][e];
+          const Vec2 q = p - (ni.dot(p) + Pi.z()) * ni;  // the foot on outline i's prediction
+          moved[e] = p - (Li.x() * q.x() + Li.y() * q.y() + Li.z()) * ni;
+        }
+        const Vec2 t = (moved[1] - moved[0]).normalized();
+        Vec2 nj(-t.y(), t.x());
+        if (nj.dot(Vec2(leg.lines_px[j].x(), leg.lines_px[j].y())) < 0.0) nj = -nj;
+        const Eigen::Vector3d initial(nj.x(), nj.y(), -nj.dot(moved[0]));
+        const auto step = refine_line(leg, j, initial);
+        const double noise = edge_stats.image_noise;
+        if (step && step->jump_grey >= 5.0 * noise && step->rms_grey <= 2.0 * noise) {
+          // The band's edge points on the refitted line: its support, and its uncertainty as every outline's,
+          // from their scatter (line_fit.h) and the step model's misfit.
+          std::vector<Vec2> on_line;
+          for (const Vec2& e : obs.edge_points[j])
+            if (std::abs(step->line.x() * e.x() + step->line.y() * e.y() + step->line.z()) <= 1.0) on_line.push_back(e);
+          LineFitOptions scatter_options = fit_options;
+          scatter_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + j;
+          const auto scatter = static_cast<int>(on_line.size()) >= o.min_points ? FitLine(on_line, scatter_options)
+                                                                                : std::nullopt;
+          if (scatter && scatter->points >= o.min_points) {
+            LineFit f = *scatter;
+            f.line = step->line;
+            const Vec2 n(f.line.x(), f.line.y());
+            f.centroid_px -= (n.dot(f.centroid_px) + f.line.z()) * n;  // onto the refitted line
+            add_model_error(*step, &f);
+            orient(leg, j, &f);
+            if (width_consistent(j == 0 ? f.line : obs.lines[0].line, j == 1 ? f.line : obs.lines[1].line)) {
+              obs.lines[j] = f;
+              obs.edge_points[j] = std::move(on_line);
+              obs.h_camera[j] = (Kt * f.line).normalized();
+              consistent = true;
+            }
+          }
         }
       }
+      if (!consistent) miss(LegStatus::kInconsistentWidth, LegMissReason::kWidth);
     }
     if (ok) {
       obs.axis = AxisFromOutlines(obs.h_camera[0], obs.h_camera[1], radius_m);

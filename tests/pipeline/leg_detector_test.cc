@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -283,11 +284,13 @@ TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
 }
 
 // Seeded varied scenes (scenes/random_scene.h), every camera at 2 poses of each plan, the exact model's
-// prediction with its clearance (vision/prediction.h): `visit(seed, camera, pose, truth, observation)` for
-// every leg DetectLegs reports. Flat renders are the render's values x 255, without lens distortion (the
-// occlusion logic does not depend on it); photoreal ones keep the lens and go through the sensor model.
+// prediction with its clearance (vision/prediction.h): `visit(variant, seed, camera, pose, truth, observation)`
+// for every leg DetectLegs reports with each of `variants` on the same image. Flat renders are the render's
+// values x 255, without lens distortion (the occlusion logic does not depend on it); photoreal ones keep the
+// lens and go through the sensor model.
 template <typename Visit>
-void DetectOnRandomScenes(std::uint64_t last_seed, const RenderOptions& ro, DetectorKind kind, Visit&& visit) {
+void DetectOnRandomScenes(std::uint64_t last_seed, const RenderOptions& ro, const std::vector<DetectorOptions>& variants,
+                          Visit&& visit) {
   const bool flat = ro.shading == Shading::kFlat;
   Renderer renderer(ro);
   for (std::uint64_t seed = 1; seed <= last_seed; ++seed) {
@@ -315,13 +318,14 @@ void DetectOnRandomScenes(std::uint64_t last_seed, const RenderOptions& ro, Dete
         }
         const PerLeg<double> q = InverseKinematics(scene.platform, poses[k]).encoder_m;
         const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), 0, poses[k], q);
-        DetectorOptions o;
-        o.kind = kind;
-        const Prediction prediction =
-            PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
-        for (const LegObservation& obs :
-             DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o))
-          visit(seed, cam, k, truth.legs[static_cast<size_t>(obs.index - 1)], obs);
+        for (size_t v = 0; v < variants.size(); ++v) {
+          const DetectorOptions& o = variants[v];
+          const Prediction prediction =
+              PredictLegs(scene.platform, cam, q, OutlineClassOptions{96, o.band_px + o.clearance_margin_px});
+          for (const LegObservation& obs :
+               DetectLegs(grey, cam.intrinsics, prediction.legs, scene.platform.leg().radius_m, o))
+            visit(v, seed, cam, k, truth.legs[static_cast<size_t>(obs.index - 1)], obs);
+        }
       }
     }
   }
@@ -337,8 +341,11 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
   RenderOptions ro;
   ro.shading = Shading::kFlat;
   ro.samples_per_pixel = 16;
-  DetectOnRandomScenes(5, ro, DetectorKind::kDevernayTls,
-                       [&](std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t, const LegObservation& obs) {
+  DetectorOptions devernay;
+  devernay.kind = DetectorKind::kDevernayTls;
+  DetectOnRandomScenes(5, ro, {devernay},
+                       [&](size_t, std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t,
+                           const LegObservation& obs) {
                          const bool ok = obs.status == LegStatus::kOk;
                          if (t.status == "occluded") {
                            ++occluded;
@@ -372,34 +379,83 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
 // outline offset RMS 0.28 px, worst 1.65 px (0.12 / 0.64 px with the three checks); on random scene 1's run
 // 2.2 px at one end (docs/vision.md).
 TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
-  int fully_visible = 0, found = 0, samples = 0;
-  double offset2 = 0.0, worst_offset = 0.0;
-  DetectOnRandomScenes(3, RenderOptions{}, DetectorKind::kModelStep,
-                       [&](std::uint64_t, const Camera&, size_t, const LegTruth& t, const LegObservation& obs) {
+  // Variant 0: the model detector with the second try at a leg of inconsistent width
+  // (DetectorOptions::width_rescue); 1: the default model detector, without it; on the same images.
+  DetectorOptions model, first_fit_only;
+  model.kind = first_fit_only.kind = DetectorKind::kModelStep;
+  model.width_rescue = true;
+  struct Tally {
+    int fully_visible = 0, found = 0, samples = 0;
+    double offset2 = 0.0, worst_offset = 0.0;
+    double rms() const { return std::sqrt(offset2 / std::max(samples, 1)); }
+  };
+  std::array<Tally, 2> tally;
+  Tally rescued;  // legs variant 0 reports ok and variant 1 does not
+  std::map<std::tuple<std::uint64_t, std::string, size_t, int>, std::array<double, 6>> first_lines;
+  std::map<std::tuple<std::uint64_t, std::string, size_t, int>, LegStatus> first_status;
+  std::vector<std::pair<std::tuple<std::uint64_t, std::string, size_t, int>, std::pair<LegTruth, LegObservation>>> found0;
+  auto score = [](const LegTruth& t, const LegObservation& obs, Tally* s) {
+    for (size_t i = 0; i < 2; ++i)
+      for (double f : {0.1, 0.5, 0.9}) {
+        const Vec2 p = t.image.segments_px[i][0] + f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
+        const auto& l = obs.lines[i].line;
+        const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
+        s->offset2 += offset * offset;
+        s->worst_offset = std::max(s->worst_offset, std::abs(offset));
+        ++s->samples;
+      }
+  };
+  DetectOnRandomScenes(3, RenderOptions{}, {model, first_fit_only},
+                       [&](size_t v, std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t,
+                           const LegObservation& obs) {
+                         const auto key = std::make_tuple(seed, cam.name, k, obs.index);
+                         Tally& s = tally[v];
                          if (FullyVisible(t)) {
-                           ++fully_visible;
-                           found += obs.status == LegStatus::kOk;
+                           ++s.fully_visible;
+                           s.found += obs.status == LegStatus::kOk;
                          }
+                         if (v == 1) first_status[key] = obs.status;
                          if (obs.status != LegStatus::kOk) return;
-                         for (size_t i = 0; i < 2; ++i)
-                           for (double f : {0.1, 0.5, 0.9}) {
-                             const Vec2 p = t.image.segments_px[i][0] +
-                                            f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
-                             const auto& l = obs.lines[i].line;
-                             const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
-                             offset2 += offset * offset;
-                             worst_offset = std::max(worst_offset, std::abs(offset));
-                             ++samples;
-                           }
+                         if (v == 0) found0.push_back({key, {t, obs}});
+                         if (v == 1) score(t, obs, &tally[1]);
+                         if (v == 1)
+                           first_lines[key] = {obs.lines[0].line.x(), obs.lines[0].line.y(), obs.lines[0].line.z(),
+                                               obs.lines[1].line.x(), obs.lines[1].line.y(), obs.lines[1].line.z()};
                        });
+  int unchanged = 0;
+  for (const auto& [key, leg] : found0) {
+    score(leg.first, leg.second, &tally[0]);
+    if (first_status.at(key) == LegStatus::kOk) {
+      // A leg the first fit measured is left exactly as it was.
+      const auto& l = first_lines.at(key);
+      const auto& o = leg.second.lines;
+      EXPECT_EQ((std::array<double, 6>{o[0].line.x(), o[0].line.y(), o[0].line.z(), o[1].line.x(), o[1].line.y(),
+                                       o[1].line.z()}),
+                l);
+      ++unchanged;
+    } else {
+      EXPECT_EQ(first_status.at(key), LegStatus::kInconsistentWidth);  // the only legs given a second try
+      score(leg.first, leg.second, &rescued);
+      ++rescued.found;
+    }
+  }
   std::printf("[ figures  ] random scenes 1-3, 2 poses, photoreal + noise, exact model: %d/%d fully visible legs "
-              "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%)\n",
-              found, fully_visible, std::sqrt(offset2 / std::max(samples, 1)), worst_offset, samples);
-  ASSERT_GT(fully_visible, 60);
-  ASSERT_GT(found, fully_visible / 2);
+              "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%); with the second try at "
+              "legs of inconsistent width %d/%d, offset RMS %.4f px, worst %.3f px; the %d legs it adds: offset RMS "
+              "%.4f px, worst %.3f px\n",
+              tally[1].found, tally[1].fully_visible, tally[1].rms(), tally[1].worst_offset, tally[1].samples,
+              tally[0].found, tally[0].fully_visible, tally[0].rms(), tally[0].worst_offset, rescued.found,
+              rescued.rms(), rescued.worst_offset);
+  ASSERT_GT(tally[0].fully_visible, 60);
+  ASSERT_GT(tally[0].found, tally[0].fully_visible / 2);
+  EXPECT_EQ(unchanged, static_cast<int>(first_lines.size()));
   // The width tolerance (1 px) bounds how far one outline can be from where the other one puts it; with the
   // other outline's own error and the 10/90 % samples lying beyond the checked stretch, 1.5 px.
-  EXPECT_LT(worst_offset, 1.5);
+  EXPECT_LT(tally[0].worst_offset, 1.5);
+  EXPECT_LT(tally[1].worst_offset, 1.5);
+  // The second try finds legs (52 -> 71 of 88 when written), and what it adds is held to the same bound.
+  EXPECT_GE(tally[0].found, tally[1].found + 5);
+  EXPECT_LT(rescued.worst_offset, 1.5);
 }
 
 }  // namespace
