@@ -437,9 +437,9 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         // there (its height at least 5x the image noise), the step model explains the profiles (residual RMS
         // at most 2x the noise), the band's edge points support it as they must a first fit (min_points of
         // them within 1 px: a refit placed by a wrong other outline lands on the floor's texture or the
-        // leg's shading, where few edge points line up) and the pair then has the predicted width. Refitting either outline instead
-        // finds more legs on the generalisation suite but keeps some whose *other* outline was the wrong one
-        // (a highlight's edge inside the leg, 4-6 px off): docs/vision.md.
+        // leg's shading, where few edge points line up) and the pair then has the predicted width.
+        // Refitting either outline instead finds more legs on the generalisation suite but keeps some whose
+        // *other* outline was the wrong one (a highlight's edge inside the leg, 4-6 px off): docs/vision.md.
         auto moved_from_prediction = [&](size_t i) {
           double worst = 0.0;
           for (const double t : where) {
