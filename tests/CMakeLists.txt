@@ -131,6 +131,13 @@ if(SGCAL_BUILD_RENDER)
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json
            ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py)
   set_tests_properties(cli.detect_truth_report PROPERTIES DEPENDS cli.render_flat)
+  # --width-rescue on clean images: every leg is found at the first try, so the observations are byte-identical
+  # to the default detector's and the flat-render bounds hold (docs/vision.md).
+  add_test(NAME cli.detect_width_rescue COMMAND /bin/sh -c "\"$0\" -q detect --width-rescue --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\" && cmp \"$2\" \"$5\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_width_rescue_obs.json
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_width_rescue_truth.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json)
+  set_tests_properties(cli.detect_width_rescue PROPERTIES DEPENDS cli.detect_truth_report)
   add_test(NAME cli.detect_truth_report_is_input COMMAND ${CLI_TEST} 2 "is the input" -- ${SGCAL_BIN} detect
            --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tr_same.json
            --truth-report ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat/manifest.json)
