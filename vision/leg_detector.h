@@ -57,9 +57,10 @@ struct DetectorOptions {
   // and the predicted width put it; kept when its step is at least 5x the image noise high, the step model
   // explains its profiles (residual RMS <= 2x the noise), min_points of the band's edge points lie within
   // 1 px of it and the width is then consistent (leg_detector.cc). Off by default: on the generalisation
-  // suite it finds 5-37 more legs per scene and lowers method ml's dX on 7 of 8 scenes, but on the small
-  // run's images (seeds 1-8) the outlines it adds carry angle errors of 0.1-0.3 px over their length and
-  // ml's dX doubles on 2 of 8 seeds (mean 0.180 -> 0.215 mm; docs/vision.md).
+  // suite it finds 1-30 more legs per scene and lowers method ml's dX on 5 of 8 scenes (worse on one), but
+  // on the small run's images (seeds 1-8) the outlines it adds carry offsets of ~0.08 px or tilts of
+  // 0.1-0.3 px along the leg and ml's dX is 1.7-2.2x worse on 3 of 8 seeds (mean 0.180 -> 0.215 mm;
+  // docs/vision.md).
   bool width_rescue = false;
   StepFitOptions step;  // kModelStep
   // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
