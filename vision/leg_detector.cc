@@ -293,6 +293,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     return grey;
   };
   const Eigen::Matrix3d Kt = k.K().transpose();
+  // RANSAC's seed for outline i of a leg: the same whichever fit asks.
+  auto line_fit_options = [&](const PredictedLeg& leg, size_t i) {
+    LineFitOptions f = fit_options;
+    f.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + i;
+    return f;
+  };
   // The leg's inside: the other outline's middle (for the square-root ramp's side and the orientation).
   auto inside_of = [](const PredictedLeg& leg, size_t i) {
     return Vec2(0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]));
@@ -387,8 +393,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
              obs.contrast_grey < 5.0 * edge_stats.image_noise ? LegMissReason::kContrast : LegMissReason::kEdges);
         break;
       }
-      fit_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + i;
-      const auto fit = FitLine(points, fit_options);
+      const auto fit = FitLine(points, line_fit_options(leg, i));
       if (!fit || fit->points < o.min_points) {
         miss(LegStatus::kNotFound, LegMissReason::kFit);
         break;
@@ -473,10 +478,8 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
           std::vector<Vec2> on_line;
           for (const Vec2& e : obs.edge_points[j])
             if (std::abs(step->line.x() * e.x() + step->line.y() * e.y() + step->line.z()) <= 1.0) on_line.push_back(e);
-          LineFitOptions scatter_options = fit_options;
-          scatter_options.seed = o.fit.seed * 131 + static_cast<std::uint64_t>(leg.index * 2) + j;
-          const auto scatter = static_cast<int>(on_line.size()) >= o.min_points ? FitLine(on_line, scatter_options)
-                                                                                : std::nullopt;
+          const auto scatter = static_cast<int>(on_line.size()) >= o.min_points
+                                   ? FitLine(on_line, line_fit_options(leg, j)) : std::nullopt;
           if (scatter && scatter->points >= o.min_points) {
             LineFit f = *scatter;
             f.line = step->line;

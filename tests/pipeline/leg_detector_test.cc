@@ -379,10 +379,10 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
 // outline offset RMS 0.28 px, worst 1.65 px (0.12 / 0.64 px with the three checks); on random scene 1's run
 // 2.2 px at one end (docs/vision.md).
 TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
-  // Variant 0: the model detector with the second try at a leg of inconsistent width
-  // (DetectorOptions::width_rescue); 1: the default model detector, without it; on the same images.
-  DetectorOptions model, first_fit_only;
-  model.kind = first_fit_only.kind = DetectorKind::kModelStep;
+  // Variant 0: the default model detector; 1: the same with the second try at a leg of inconsistent width
+  // (DetectorOptions::width_rescue); both on the same images, variant 0 visited first.
+  DetectorOptions first_fit_only, model;
+  first_fit_only.kind = model.kind = DetectorKind::kModelStep;
   model.width_rescue = true;
   struct Tally {
     int fully_visible = 0, found = 0, samples = 0;
@@ -390,10 +390,7 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
     double rms() const { return std::sqrt(offset2 / std::max(samples, 1)); }
   };
   std::array<Tally, 2> tally;
-  Tally rescued;  // legs variant 0 reports ok and variant 1 does not
-  std::map<std::tuple<std::uint64_t, std::string, size_t, int>, std::array<double, 6>> first_lines;
-  std::map<std::tuple<std::uint64_t, std::string, size_t, int>, LegStatus> first_status;
-  std::vector<std::pair<std::tuple<std::uint64_t, std::string, size_t, int>, std::pair<LegTruth, LegObservation>>> found0;
+  Tally rescued;  // legs variant 1 reports ok and variant 0 does not
   auto score = [](const LegTruth& t, const LegObservation& obs, Tally* s) {
     for (size_t i = 0; i < 2; ++i)
       for (double f : {0.1, 0.5, 0.9}) {
@@ -405,56 +402,52 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
         ++s->samples;
       }
   };
-  DetectOnRandomScenes(3, RenderOptions{}, {model, first_fit_only},
+  std::map<std::tuple<std::uint64_t, std::string, size_t, int>, LegObservation> first;  // variant 0's legs
+  int unchanged = 0, first_ok = 0;
+  DetectOnRandomScenes(3, RenderOptions{}, {first_fit_only, model},
                        [&](size_t v, std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t,
                            const LegObservation& obs) {
                          const auto key = std::make_tuple(seed, cam.name, k, obs.index);
-                         Tally& s = tally[v];
                          if (FullyVisible(t)) {
-                           ++s.fully_visible;
-                           s.found += obs.status == LegStatus::kOk;
+                           ++tally[v].fully_visible;
+                           tally[v].found += obs.status == LegStatus::kOk;
                          }
-                         if (v == 1) first_status[key] = obs.status;
+                         if (v == 0) {
+                           first[key] = obs;
+                           first_ok += obs.status == LegStatus::kOk;
+                         }
                          if (obs.status != LegStatus::kOk) return;
-                         if (v == 0) found0.push_back({key, {t, obs}});
-                         if (v == 1) score(t, obs, &tally[1]);
-                         if (v == 1)
-                           first_lines[key] = {obs.lines[0].line.x(), obs.lines[0].line.y(), obs.lines[0].line.z(),
-                                               obs.lines[1].line.x(), obs.lines[1].line.y(), obs.lines[1].line.z()};
+                         score(t, obs, &tally[v]);
+                         if (v == 0) return;
+                         const LegObservation& before = first.at(key);
+                         if (before.status == LegStatus::kOk) {
+                           // A leg the first fit measured is left exactly as it was.
+                           for (size_t i = 0; i < 2; ++i)
+                             EXPECT_TRUE(obs.lines[i].line == before.lines[i].line) << "leg " << obs.index;
+                           ++unchanged;
+                         } else {
+                           // The only legs given a second try.
+                           EXPECT_EQ(before.status, LegStatus::kInconsistentWidth) << "leg " << obs.index;
+                           score(t, obs, &rescued);
+                           ++rescued.found;
+                         }
                        });
-  int unchanged = 0;
-  for (const auto& [key, leg] : found0) {
-    score(leg.first, leg.second, &tally[0]);
-    if (first_status.at(key) == LegStatus::kOk) {
-      // A leg the first fit measured is left exactly as it was.
-      const auto& l = first_lines.at(key);
-      const auto& o = leg.second.lines;
-      EXPECT_EQ((std::array<double, 6>{o[0].line.x(), o[0].line.y(), o[0].line.z(), o[1].line.x(), o[1].line.y(),
-                                       o[1].line.z()}),
-                l);
-      ++unchanged;
-    } else {
-      EXPECT_EQ(first_status.at(key), LegStatus::kInconsistentWidth);  // the only legs given a second try
-      score(leg.first, leg.second, &rescued);
-      ++rescued.found;
-    }
-  }
   std::printf("[ figures  ] random scenes 1-3, 2 poses, photoreal + noise, exact model: %d/%d fully visible legs "
               "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%); with the second try at "
               "legs of inconsistent width %d/%d, offset RMS %.4f px, worst %.3f px; the %d legs it adds: offset RMS "
               "%.4f px, worst %.3f px\n",
-              tally[1].found, tally[1].fully_visible, tally[1].rms(), tally[1].worst_offset, tally[1].samples,
-              tally[0].found, tally[0].fully_visible, tally[0].rms(), tally[0].worst_offset, rescued.found,
+              tally[0].found, tally[0].fully_visible, tally[0].rms(), tally[0].worst_offset, tally[0].samples,
+              tally[1].found, tally[1].fully_visible, tally[1].rms(), tally[1].worst_offset, rescued.found,
               rescued.rms(), rescued.worst_offset);
   ASSERT_GT(tally[0].fully_visible, 60);
   ASSERT_GT(tally[0].found, tally[0].fully_visible / 2);
-  EXPECT_EQ(unchanged, static_cast<int>(first_lines.size()));
+  EXPECT_EQ(unchanged, first_ok);  // no leg the first fit measured is lost either
   // The width tolerance (1 px) bounds how far one outline can be from where the other one puts it; with the
   // other outline's own error and the 10/90 % samples lying beyond the checked stretch, 1.5 px.
   EXPECT_LT(tally[0].worst_offset, 1.5);
   EXPECT_LT(tally[1].worst_offset, 1.5);
   // The second try finds legs (52 -> 71 of 88 when written), and what it adds is held to the same bound.
-  EXPECT_GE(tally[0].found, tally[1].found + 5);
+  EXPECT_GE(tally[1].found, tally[0].found + 5);
   EXPECT_LT(rescued.worst_offset, 1.5);
 }
 
