@@ -7,8 +7,10 @@
 #include "render/ground_truth.h"
 #include "render/renderer.h"
 #include "render/sensor_model.h"
+#include "scenes/allocator.h"
 #include "scenes/default_scene.h"
 #include "scenes/kinematics.h"
+#include "vision/leg_detector.h"
 #include "vision/prediction.h"
 #include "vision/subpixel_edges.h"
 
@@ -56,14 +58,26 @@ void BM_DetectEdges(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectEdges)->Unit(benchmark::kMillisecond);
 
+// The edge pass in the model detector's search region around the predicted outlines (the default).
+void BM_DetectEdgesInRegion(benchmark::State& state) {
+  EdgeStats stats;
+  const cv::Mat region = EdgeSearchRegion(F().grey.size(), F().scene.cameras[0].intrinsics, F().prediction.legs, DetectorOptions{});
+  for (auto _ : state) {
+    auto edges = DetectEdges(F().grey, EdgeOptions{}, &stats, region);
+    benchmark::DoNotOptimize(edges.data());
+  }
+}
+BENCHMARK(BM_DetectEdgesInRegion)->Unit(benchmark::kMillisecond);
+
 void BM_ImageNoiseSigma(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ImageNoiseSigma(F().grey));
 }
 BENCHMARK(BM_ImageNoiseSigma)->Unit(benchmark::kMillisecond);
 
-void BM_DetectLegs(benchmark::State& state, DetectorKind kind) {
+void BM_DetectLegs(benchmark::State& state, DetectorKind kind, bool full_frame_edges = false) {
   DetectorOptions o;
   o.kind = kind;
+  o.full_frame_edges = full_frame_edges;
   for (auto _ : state) {
     auto legs = DetectLegs(F().grey, F().scene.cameras[0].intrinsics, F().prediction.legs, F().scene.platform.leg().radius_m, o);
     benchmark::DoNotOptimize(legs.data());
@@ -72,11 +86,21 @@ void BM_DetectLegs(benchmark::State& state, DetectorKind kind) {
 void BM_DetectBaseline(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kPixelLeastSquares); }
 void BM_DetectDevernay(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kDevernayTls); }
 void BM_DetectModel(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kModelStep); }
+// The model detector with the whole frame's edges (as before 2026-12-20).
+void BM_DetectModelFullFrame(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kModelStep, true); }
 BENCHMARK(BM_DetectBaseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectDevernay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectModel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectModelFullFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sgcal
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  sgcal::KeepFrameBuffersOnHeap();  // as bin/sgcal does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

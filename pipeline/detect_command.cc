@@ -21,7 +21,8 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
-  bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = false;
+  bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = false,
+       full_frame_edges = false;
   int threads = 2;
   double model_error_scale = 3.0;
 };
@@ -33,6 +34,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.edges.adaptive = !a.fixed_edges;
   o.detector.step_curvature = a.step_curvature;
   o.detector.width_rescue = a.width_rescue;
+  o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
@@ -104,6 +106,10 @@ void AddDetectCommand(CLI::App& app) {
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try, the "
                 "outline that moved farther from its prediction refitted where the other one puts it: more legs on "
                 "varied scenes, some of them less accurate (docs/vision.md; off by default)");
+  cmd->add_flag("--full-frame-edges", a->full_frame_edges,
+                "Seek edge points over the whole frame, not only around the predicted outlines (the default: the "
+                "same observations but for Canny's hysteresis through pixels outside the region, in less time; "
+                "docs/vision.md)");
   cmd->add_option("--overlay", a->overlay, "Folder for overlay images (edge points green, fitted lines red; "
                                            "predicted outline samples hidden magenta, crowded orange)");
   cmd->add_option("--truth-report", a->truth_report,

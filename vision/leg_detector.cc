@@ -258,6 +258,35 @@ double FindLegShift(const std::vector<EdgePoint>& edges, const PredictedLeg& leg
   return 2 * best >= o.min_points ? best_shift : 0.0;
 }
 
+cv::Mat EdgeSearchRegion(cv::Size size, const PinholeIntrinsics& k, const std::vector<PredictedLeg>& legs,
+                         const DetectorOptions& o) {
+  cv::Mat region(size, CV_8U, cv::Scalar(0));
+  const double half_width = o.search_px + std::max(o.band_px, 1.5) + 4.0, beyond_ends = 4.0;
+  constexpr int kShift = 4;  // fixed-point bits of the polygons' vertices
+  auto to_image = [&](const Vec2& ideal) -> cv::Point {
+    Vec2 p = ideal;
+    if (k.has_distortion()) p = k.Project(Vec3((ideal.x() - k.cx) / k.fx, (ideal.y() - k.cy) / k.fy, 1.0));
+    return {static_cast<int>(std::lround(p.x() * (1 << kShift))), static_cast<int>(std::lround(p.y() * (1 << kShift)))};
+  };
+  for (const PredictedLeg& leg : legs) {
+    for (size_t i = 0; i < 2; ++i) {
+      const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+      const double len = (s1 - s0).norm();
+      if (!(len > 0.0) || !std::isfinite(len)) continue;
+      const Vec2 dir = (s1 - s0) / len, n(-dir.y(), dir.x());
+      const Vec2 a = s0 - beyond_ends * dir, b = s1 + beyond_ends * dir;
+      const int pieces = k.has_distortion() ? std::max(1, static_cast<int>(std::ceil((len + 2 * beyond_ends) / 16.0))) : 1;
+      for (int p = 0; p < pieces; ++p) {
+        const Vec2 c0 = a + (b - a) * (static_cast<double>(p) / pieces), c1 = a + (b - a) * (static_cast<double>(p + 1) / pieces);
+        const cv::Point quad[4] = {to_image(c0 + half_width * n), to_image(c1 + half_width * n),
+                                   to_image(c1 - half_width * n), to_image(c0 - half_width * n)};
+        cv::fillConvexPoly(region, quad, 4, cv::Scalar(255), cv::LINE_8, kShift);
+      }
+    }
+  }
+  return region;
+}
+
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& k,
                                        const std::vector<PredictedLeg>& legs, double radius_m,
                                        const DetectorOptions& o) {
@@ -268,8 +297,13 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   LineFitOptions fit_options = o.fit;
   fit_options.least_squares = o.kind == DetectorKind::kPixelLeastSquares;
   fit_options.robust = o.kind != DetectorKind::kPixelLeastSquares;
+  // Grey levels as float once, for the edge pass and the step fit.
+  cv::Mat image32f;
+  if (image.type() == CV_32F) image32f = image;  // read only
+  else image.convertTo(image32f, CV_32F);
   EdgeStats edge_stats;
-  std::vector<EdgePoint> edges = DetectEdges(image, edge_options, &edge_stats);
+  std::vector<EdgePoint> edges = DetectEdges(image32f, edge_options, &edge_stats,
+                                             o.full_frame_edges ? cv::Mat() : EdgeSearchRegion(image.size(), k, legs, o));
   if (k.has_distortion() && !edges.empty()) {
     // Lines are straight in the ideal pinhole image: undistort the edge points.
     std::vector<cv::Point2f> distorted, ideal;
@@ -287,7 +321,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   cv::Mat grey;  // undistorted when needed, made on the first use
   auto ideal_grey = [&]() -> const cv::Mat& {
     if (grey.empty()) {
-      image.convertTo(grey, CV_32F);
+      grey = image32f;
       if (k.has_distortion()) grey = UndistortImage(grey, k);
     }
     return grey;

@@ -44,6 +44,13 @@ struct DetectorOptions {
   // by more than the band. 0 (the default): off, because a neighbouring leg of the same apparent width
   // can win the search (random-3 with 16 px: 170 legs measured, some on the wrong leg, 17 px off).
   double search_px = 0.0;
+  // Edge points are sought only where they can be used: within search_px + band_px + 4 px of each predicted
+  // outline, over its segment (mapped through the lens when it distorts). The rest of the frame's edges
+  // (a textured floor, the plates) are never used, and finding them was most of the edge pass's time (on
+  // the default scene 53k edge points per frame, 4.5x the region's). The same observations but where
+  // Canny's hysteresis had linked a weak edge pixel through pixels outside the region (docs/vision.md).
+  // true: the whole frame's edges, as before 2026-12-20.
+  bool full_frame_edges = false;
   double end_margin_px = 6.0;
   double max_angle_deg = 20.0;
   int min_points = 30;
@@ -138,6 +145,13 @@ cv::Mat UndistortImage(const cv::Mat& image, const PinholeIntrinsics& intrinsics
 // samples (all of them without clearance), in `grey_ideal` (CV_32F, the ideal pinhole image: undistorted
 // when the lens has distortion). What `contrast_grey` reports; 0 when nothing can be sampled.
 double OutlineContrast(const cv::Mat& grey_ideal, const PredictedLeg& leg);
+
+// Where DetectLegs seeks edge points (unless options.full_frame_edges), in the image as it is (distorted):
+// CV_8U of `size`, 255 within search_px + max(band_px, 1.5) + 4 px of each predicted outline and up to 4 px
+// beyond its ends, 0 elsewhere. The outlines are lines of the ideal image; through a distorting lens the
+// band's sides are mapped in pieces of at most 16 px.
+cv::Mat EdgeSearchRegion(cv::Size size, const PinholeIntrinsics& intrinsics, const std::vector<PredictedLeg>& legs,
+                         const DetectorOptions& options);
 
 std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrinsics& intrinsics,
                                        const std::vector<PredictedLeg>& legs, double radius_m,

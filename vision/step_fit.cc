@@ -79,6 +79,13 @@ ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> int
   SGCAL_CHECK(inside >= -1 && inside <= 1, "profile: inside must be -1, 0 or +1");
   set_num_residuals(static_cast<int>(d_.size()));
   mutable_parameter_block_sizes()->assign({2, 1, 4});
+  // Evenly spaced offsets (every profile of RefineLineByStepFit): the Gaussian by recurrence.
+  if (d_.size() >= 2) {
+    step_ = d_[1] - d_[0];
+    for (size_t j = 2; j < d_.size() && step_ > 0.0; ++j)
+      if (std::abs(d_[j] - d_[0] - static_cast<double>(j) * step_) > 1e-12 * (1.0 + std::abs(d_[j]))) step_ = 0.0;
+    if (!(step_ > 0.0)) step_ = 0.0;
+  }
 }
 
 bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
@@ -89,11 +96,29 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
   const double e = line[0] + tau_ * tan_phi;
   const double s = std::abs(blur[0]) + 1e-3;
   const double ds_db = blur[0] < 0.0 ? -1.0 : 1.0;
+  // exp(-z_j^2 / 2) at z_j = z_0 + j h (evenly spaced offsets): E_{j+1} = E_j F_j, F_j = exp(-z_j h - h^2 / 2),
+  // F_{j+1} = F_j exp(-h^2): three exp() per profile instead of one per sample, each product within a few
+  // ulp (~1e-15 relative over a profile). Directly where the recurrence could under- or overflow.
+  const double hz = step_ / s, z_first = (d_.front() - e) / s, z_last = (d_.back() - e) / s;
+  const bool recurrence = step_ > 0.0 && hz <= 5.0 && std::abs(z_first) <= 30.0 && std::abs(z_last) <= 30.0;
+  double gauss = 0.0, factor = 0.0, factor_ratio = 0.0;
+  if (recurrence) {
+    gauss = std::exp(-0.5 * z_first * z_first);
+    factor = std::exp(-z_first * hz - 0.5 * hz * hz);
+    factor_ratio = std::exp(-hz * hz);
+  }
   for (size_t j = 0; j < d_.size(); ++j) {
     const double x = d_[j] - e, z = x / s;
     const double step = std::erf(z / M_SQRT2);  // the blurred step; Phi = (1 + step) / 2
     const double Phi = 0.5 * (1.0 + step);
-    const double phi = 0.3989422804014327 * std::exp(-0.5 * z * z);
+    double phi;
+    if (recurrence) {
+      phi = 0.3989422804014327 * gauss;
+      gauss *= factor;
+      factor *= factor_ratio;
+    } else {
+      phi = 0.3989422804014327 * std::exp(-0.5 * z * z);
+    }
     const double ramp_pos = x * Phi + s * phi, ramp_neg = -x * (1.0 - Phi) + s * phi;
     double q = 0.0, dq_dx = 0.0, dq_ds = 0.0;
     if (inside_) {

@@ -69,6 +69,7 @@ class ProfileCost : public ceres::CostFunction {
   std::vector<double> d_, I_;
   double tau_;
   int inside_ = 0;
+  double step_ = 0.0;  // the offsets' spacing when they are evenly spaced, else 0
 };
 
 // `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;

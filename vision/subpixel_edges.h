@@ -52,7 +52,14 @@ struct EdgeStats {
 };
 
 // `image` is one-channel 8-, 16-bit or 32-bit float; thresholds are in its units per pixel.
-std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& options, EdgeStats* stats = nullptr);
+// `region` (optional; CV_8U of the image's size): edge points only in its interior (the non-zero pixels
+// whose 5x5 neighbourhood is non-zero too), in far less time than the whole frame when the region is small.
+// The smoothing, the gradient and the noise statistics (so the adaptive thresholds) are the whole image's;
+// Canny's hysteresis runs within the interior, so every point returned is one the whole frame gives (the
+// same position and gradient); missing are only weak edge pixels that the hysteresis reached through
+// pixels outside the interior. Keep a margin of 2 px or more around what the caller will use.
+std::vector<EdgePoint> DetectEdges(const cv::Mat& image, const EdgeOptions& options, EdgeStats* stats = nullptr,
+                                   const cv::Mat& region = cv::Mat());
 
 // Robust noise estimate of one CV_32F image (EdgeStats::image_noise).
 double ImageNoiseSigma(const cv::Mat& image32f);

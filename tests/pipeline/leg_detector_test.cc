@@ -380,16 +380,18 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
 // 2.2 px at one end (docs/vision.md).
 TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
   // Variant 0: the default model detector; 1: the same with the second try at a leg of inconsistent width
-  // (DetectorOptions::width_rescue); both on the same images, variant 0 visited first.
-  DetectorOptions first_fit_only, model;
-  first_fit_only.kind = model.kind = DetectorKind::kModelStep;
+  // (DetectorOptions::width_rescue); 2: the default with the whole frame's edges instead of the search region's
+  // (DetectorOptions::full_frame_edges); all on the same images, variant 0 visited first.
+  DetectorOptions first_fit_only, model, full_frame;
+  first_fit_only.kind = model.kind = full_frame.kind = DetectorKind::kModelStep;
   model.width_rescue = true;
+  full_frame.full_frame_edges = true;
   struct Tally {
     int fully_visible = 0, found = 0, samples = 0;
     double offset2 = 0.0, worst_offset = 0.0;
     double rms() const { return std::sqrt(offset2 / std::max(samples, 1)); }
   };
-  std::array<Tally, 2> tally;
+  std::array<Tally, 3> tally;
   Tally rescued;  // legs variant 1 reports ok and variant 0 does not
   auto score = [](const LegTruth& t, const LegObservation& obs, Tally* s) {
     for (size_t i = 0; i < 2; ++i)
@@ -404,7 +406,7 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
   };
   std::map<std::tuple<std::uint64_t, std::string, size_t, int>, LegObservation> first;  // variant 0's legs
   int unchanged = 0, first_ok = 0;
-  DetectOnRandomScenes(3, RenderOptions{}, {first_fit_only, model},
+  DetectOnRandomScenes(3, RenderOptions{}, {first_fit_only, model, full_frame},
                        [&](size_t v, std::uint64_t seed, const Camera& cam, size_t k, const LegTruth& t,
                            const LegObservation& obs) {
                          const auto key = std::make_tuple(seed, cam.name, k, obs.index);
@@ -418,7 +420,7 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
                          }
                          if (obs.status != LegStatus::kOk) return;
                          score(t, obs, &tally[v]);
-                         if (v == 0) return;
+                         if (v != 1) return;
                          const LegObservation& before = first.at(key);
                          if (before.status == LegStatus::kOk) {
                            // A leg the first fit measured is left exactly as it was.
@@ -439,6 +441,9 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
               tally[0].found, tally[0].fully_visible, tally[0].rms(), tally[0].worst_offset, tally[0].samples,
               tally[1].found, tally[1].fully_visible, tally[1].rms(), tally[1].worst_offset, rescued.found,
               rescued.rms(), rescued.worst_offset);
+  std::printf("[ figures  ] the same with the whole frame's edges instead of the search region's: %d/%d found, outline "
+              "offset RMS %.4f px, worst %.3f px\n",
+              tally[2].found, tally[2].fully_visible, tally[2].rms(), tally[2].worst_offset);
   ASSERT_GT(tally[0].fully_visible, 60);
   ASSERT_GT(tally[0].found, tally[0].fully_visible / 2);
   EXPECT_EQ(unchanged, first_ok);  // no leg the first fit measured is lost either
@@ -449,6 +454,11 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
   // The second try finds legs (52 -> 71 of 88 when written), and what it adds is held to the same bound.
   EXPECT_GE(tally[1].found, tally[0].found + 5);
   EXPECT_LT(rescued.worst_offset, 1.5);
+  // The search region loses next to nothing against the whole frame's edges: at most a leg in 50 (a weak
+  // outline whose fit, on fewer edge points, fails the width check) and no accuracy beyond 10 %.
+  EXPECT_GE(tally[0].found, tally[2].found - tally[2].fully_visible / 50);
+  EXPECT_LE(tally[0].rms(), 1.1 * tally[2].rms());
+  EXPECT_LT(tally[2].worst_offset, 1.5);
 }
 
 }  // namespace

@@ -36,9 +36,13 @@ struct ReferenceProfile {
   }
 };
 
-TEST(StepFitTest, AnalyticDerivativesMatchAutomaticDifferentiation) {
+// Evenly spaced offsets (the Gaussian by recurrence, where s >= 0.1) and uneven ones (exp() per sample).
+class StepFitDerivatives : public ::testing::TestWithParam<bool> {};
+
+TEST_P(StepFitDerivatives, AnalyticDerivativesMatchAutomaticDifferentiation) {
   std::vector<double> d;
   for (double x = -4.0; x <= 4.0 + 1e-9; x += 0.5) d.push_back(x);
+  if (!GetParam()) d.back() += 0.1;
   const int n = static_cast<int>(d.size());
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
     Rng rng(seed, 7);
@@ -65,6 +69,9 @@ TEST(StepFitTest, AnalyticDerivativesMatchAutomaticDifferentiation) {
         EXPECT_NEAR((*A[b])[i], (*B[b])[i], 1e-9 * (1.0 + std::abs((*B[b])[i]))) << "seed " << seed << " block " << b;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Offsets, StepFitDerivatives, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Even" : "Uneven"; });
 
 // An image of a blurred edge along a known line, sampled at pixel centres:
 // the fit starts 0.7 px and 10 mrad off and ends on the line.
