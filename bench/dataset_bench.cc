@@ -17,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
 #include "io/image_io.h"
 #include "pipeline/training_dataset.h"
 #include "render/frame_output.h"
@@ -82,4 +83,4 @@ BENCHMARK(BM_Dataset)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTim
 }  // namespace
 }  // namespace sgcal
 
-BENCHMARK_MAIN();
+SGCAL_BENCHMARK_MAIN()

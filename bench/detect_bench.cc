@@ -4,10 +4,10 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/imgproc.hpp>
 
+#include "bench/bench_main.h"
 #include "render/ground_truth.h"
 #include "render/renderer.h"
 #include "render/sensor_model.h"
-#include "scenes/allocator.h"
 #include "scenes/default_scene.h"
 #include "scenes/kinematics.h"
 #include "vision/leg_detector.h"
@@ -96,11 +96,4 @@ BENCHMARK(BM_DetectModelFullFrame)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace sgcal
 
-int main(int argc, char** argv) {
-  sgcal::KeepFrameBuffersOnHeap();  // as bin/sgcal does
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+SGCAL_BENCHMARK_MAIN()

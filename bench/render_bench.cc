@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/bench_main.h"
 #include "io/image_io.h"
 #include "render/renderer.h"
 #include "render/sensor_model.h"
@@ -73,4 +74,4 @@ BENCHMARK(BM_PhotorealFrameWithPng)->Unit(benchmark::kMillisecond)->UseRealTime(
 }  // namespace
 }  // namespace sgcal
 
-BENCHMARK_MAIN();
+SGCAL_BENCHMARK_MAIN()

@@ -71,7 +71,37 @@ void SqrtRamp(double z, double* g, double* dg) {
   *dg = ((6 * t2 - 6 * t) * g0 + (3 * t2 - 4 * t + 1) * m0 + (-6 * t2 + 6 * t) * g1 + (3 * t2 - 2 * t) * m1) / kDz;
 }
 
+// erf(x) by cubic Hermite interpolation on (erf, erf' = 2/sqrt(pi) exp(-x^2)) at nodes 1/256 apart on
+// [-6, 6], +-1 beyond (1 - erf(6) = 2e-17): within h^4/384 max|erf^(4)| = 3e-12 of std::erf and several
+// times faster; the step fit's model evaluates it at every sample of every profile in every iteration (the
+// blurred step's Jacobian, 2 phi / s, stays analytic).
+constexpr double kErfX0 = -6.0, kErfX1 = 6.0, kErfDx = 1.0 / 256.0;
+struct ErfTable {
+  std::vector<double> f, df;
+  ErfTable() {
+    const int n = static_cast<int>(std::lround((kErfX1 - kErfX0) / kErfDx)) + 1;
+    for (int i = 0; i < n; ++i) {
+      const double x = kErfX0 + i * kErfDx;
+      f.push_back(std::erf(x));
+      df.push_back(1.1283791670955126 * std::exp(-x * x));
+    }
+  }
+};
+
+double TabulatedErf(double x) {
+  static const ErfTable table;
+  if (!(x > kErfX0)) return x <= kErfX0 ? -1.0 : x;  // (NaN stays NaN)
+  if (x >= kErfX1) return 1.0;
+  const double u = (x - kErfX0) / kErfDx;
+  const auto i = static_cast<size_t>(u);
+  const double t = u - static_cast<double>(i), t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * table.f[i] + (t3 - 2 * t2 + t) * kErfDx * table.df[i] +
+         (-2 * t3 + 3 * t2) * table.f[i + 1] + (t3 - t2) * kErfDx * table.df[i + 1];
+}
+
 }  // namespace
+
+double StepFitErf(double x) { return TabulatedErf(x); }
 
 ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px, int inside)
     : d_(std::move(offsets_px)), I_(std::move(intensities)), tau_(tau_px), inside_(inside) {
@@ -109,7 +139,7 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
   }
   for (size_t j = 0; j < d_.size(); ++j) {
     const double x = d_[j] - e, z = x / s;
-    const double step = std::erf(z / M_SQRT2);  // the blurred step; Phi = (1 + step) / 2
+    const double step = TabulatedErf(z / M_SQRT2);  // the blurred step; Phi = (1 + step) / 2
     const double Phi = 0.5 * (1.0 + step);
     double phi;
     if (recurrence) {

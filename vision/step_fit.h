@@ -55,6 +55,10 @@ struct StepFit {
   int profiles = 0;
 };
 
+// The error function as the step fit's model evaluates it: tabulated (cubic Hermite, nodes 1/256 apart),
+// within 3e-12 of std::erf and several times faster.
+double StepFitErf(double x);
+
 // One profile's residuals I_kj(model) - I_kj(image) over its samples j, with
 // their analytic derivatives. Parameter blocks: line (delta, phi), blur (b,
 // s = |b| + 0.001), profile (m, a, c+, c-).

@@ -36,6 +36,18 @@ struct ReferenceProfile {
   }
 };
 
+// The model's tabulated erf against std::erf, on a grid finer than its nodes and beyond its range.
+TEST(StepFitTest, TabulatedErfIsStdErfTo3e12) {
+  double worst = 0.0;
+  for (double x = -8.0; x <= 8.0; x += 1.0 / 1024.0 + 1e-7) worst = std::max(worst, std::abs(StepFitErf(x) - std::erf(x)));
+  std::printf("[ figures  ] tabulated erf: worst |error| %.2e on [-8, 8]\n", worst);
+  EXPECT_LT(worst, 3e-12);
+  EXPECT_EQ(StepFitErf(-7.0), -1.0);
+  EXPECT_EQ(StepFitErf(7.0), 1.0);
+  EXPECT_EQ(StepFitErf(0.0), 0.0);
+  EXPECT_TRUE(std::isnan(StepFitErf(std::nan(""))));
+}
+
 // Evenly spaced offsets (the Gaussian by recurrence, where s >= 0.1) and uneven ones (exp() per sample).
 class StepFitDerivatives : public ::testing::TestWithParam<bool> {};
 
