@@ -47,7 +47,7 @@ struct DetectorOptions {
   // Edge points are sought only where they can be used: within search_px + band_px + 4 px of each predicted
   // outline, over its segment (mapped through the lens when it distorts). The rest of the frame's edges
   // (a textured floor, the plates) are never used, and finding them was most of the edge pass's time (on
-  // the default scene 53k edge points per frame, 4.5x the region's). The same observations but where
+  // the default scene 52.6k edge points per frame, 9x the region's). The same observations but where
   // Canny's hysteresis had linked a weak edge pixel through pixels outside the region (docs/vision.md).
   // true: the whole frame's edges, as before 2026-12-20.
   bool full_frame_edges = false;

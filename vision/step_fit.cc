@@ -72,8 +72,8 @@ void SqrtRamp(double z, double* g, double* dg) {
 }
 
 // erf(x) by cubic Hermite interpolation on (erf, erf' = 2/sqrt(pi) exp(-x^2)) at nodes 1/256 apart on
-// [-6, 6], +-1 beyond (1 - erf(6) = 2e-17): within h^4/384 max|erf^(4)| = 3e-12 of std::erf and several
-// times faster; the step fit's model evaluates it at every sample of every profile in every iteration (the
+// [-6, 6], +-1 beyond (1 - erf(6) = 2e-17): within h^4/384 max|erf^(4)| = 3e-12 of std::erf, 1.4-1.8x
+// faster (glibc 2.36); the step fit's model evaluates it at every sample of every profile in every iteration (the
 // blurred step's Jacobian, 2 phi / s, stays analytic).
 constexpr double kErfX0 = -6.0, kErfX1 = 6.0, kErfDx = 1.0 / 256.0;
 struct ErfTable {

@@ -56,7 +56,7 @@ struct StepFit {
 };
 
 // The error function as the step fit's model evaluates it: tabulated (cubic Hermite, nodes 1/256 apart),
-// within 3e-12 of std::erf and several times faster.
+// within 3e-12 of std::erf and 1.4-1.8x faster.
 double StepFitErf(double x);
 
 // One profile's residuals I_kj(model) - I_kj(image) over its samples j, with
