@@ -180,9 +180,10 @@ TEST(EdgeSearchRegionTest, EdgesInARegionAreTheWholeFramesEdges) {
   // corner or a short side, outside the band.
   ASSERT_GT(on_sides_frame, 2000u);
   EXPECT_GE(static_cast<double>(on_sides_region), 0.98 * static_cast<double>(on_sides_frame));
-  // Elsewhere also pieces of edges crossing the band (98.8 % and 91.2 % when written).
+  // Elsewhere also pieces of edges crossing the band whose strong pixels lie outside it (98.8 % and 91.2 %
+  // kept when written).
   EXPECT_GE(static_cast<double>(region_points[0]), 0.97 * static_cast<double>(frame_points_inside[0]));
-  EXPECT_GE(static_cast<double>(region_points[1]), 0.8 * static_cast<double>(frame_points_inside[1]));
+  EXPECT_GE(static_cast<double>(region_points[1]), 0.88 * static_cast<double>(frame_points_inside[1]));
 }
 
 }  // namespace
