@@ -470,8 +470,20 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
                  static_cast<float>(c.u_camera.y()), static_cast<float>(c.u_camera.z()));
     gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_length"), static_cast<float>(c.length_m));
     gl.Uniform1f(gl.GetUniformLocation(cyl, "u_cyl_radius"), static_cast<float>(c.radius_m));
+    // Each pixel of a box's image is covered twice, by a near face and a far one, which cast the same
+    // ray; the second is rejected by the depth test, but only after it ran (the shader writes its depth).
+    // Culling GL_BACK keeps the far faces alone, the ones whose inner side faces the camera (the box is
+    // wound that way): the same image at about 3/4 of the photoreal frame's time, and from a camera
+    // inside the box (or near enough that the near plane cuts its near faces) every face still drawn.
+    if (options_.cull_impostor_back_faces) {
+      gl.Enable(GL_CULL_FACE);
+      gl.CullFace(GL_BACK);
+    } else {
+      gl.Disable(GL_CULL_FACE);
+    }
     gl.DrawArrays(GL_TRIANGLES, c.first_vertex, 36);
   }
+  gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_BLEND);
   gl.Disable(GL_SAMPLE_SHADING);
 }

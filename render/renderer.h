@@ -53,6 +53,9 @@ struct RenderOptions {
   int shadow_map_size = 2048;
   bool depth = false;           // also render camera z (m) per pixel
   bool masks = false;           // also render the leg index (1..6, 0 none) per pixel
+  // Draw only the camera-facing faces of the legs' ray-casting boxes (the same image, each pixel's
+  // rays cast once instead of twice); false draws both, for tests that the images are equal.
+  bool cull_impostor_back_faces = true;
   MeshOptions mesh;
   std::string Validate() const;  // empty when usable
 };

@@ -1,0 +1,97 @@
+// The legs are ray-cast inside boxes (render/scene_mesh.h). Drawing only the
+// box faces that face the camera must give the same image, bit for bit, as
+// drawing both sides: the far faces cover the same pixels and cast the same
+// rays, and the depth test rejected them. The faces kept are the far ones
+// (inner side towards the camera), which also cover the box from inside it.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "render/renderer.h"
+#include "scenes/kinematics.h"
+#include "scenes/random_scene.h"
+#include "tests/test_util.h"
+
+namespace sgcal {
+namespace {
+
+// The number of pixels (over value, depth and mask) where the two renders differ.
+size_t DifferingPixels(const RenderedImage& a, const RenderedImage& b) {
+  EXPECT_EQ(a.value.size(), b.value.size());
+  size_t n = 0;
+  for (size_t i = 0; i < a.value.size() && i < b.value.size(); ++i)
+    n += a.value[i] != b.value[i] || a.depth_m[i] != b.depth_m[i] || a.mask[i] != b.mask[i];
+  return n;
+}
+
+RenderOptions Options(Shading shading, int samples, bool cull) {
+  RenderOptions o;
+  o.shading = shading;
+  o.samples_per_pixel = samples;
+  o.depth = o.masks = true;
+  o.cull_impostor_back_faces = cull;
+  return o;
+}
+
+// Seeded random platforms and cameras (0.1-1.5 m, 4-16 mm lenses), photoreal and flat, one pass with exact
+// coverage and 4 supersampling passes, at two poses each.
+TEST(ImpostorCullingTest, CulledBoxesGiveTheSameImageBitForBit) {
+  int frames = 0;
+  size_t leg_pixels = 0;
+  for (const Shading shading : {Shading::kPhotoreal, Shading::kFlat})
+    for (const int samples : {1, 4}) {
+      Renderer culled(Options(shading, samples, true)), both(Options(shading, samples, false));
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const Scene scene = seed == 1 ? DefaultScene() : RandomScene(seed);
+        PosePlan plan = scene.pose_plan;
+        plan.count = 2;
+        for (const Iso3& pose : ResolvePosePlan(scene.platform, plan, seed)) {
+          const Camera& cam = scene.cameras[seed % scene.cameras.size()];
+          const RenderedImage a = culled.Render(scene, cam, cam.intrinsics, pose);
+          const RenderedImage b = both.Render(scene, cam, cam.intrinsics, pose);
+          EXPECT_EQ(DifferingPixels(a, b), 0u) << ToString(shading) << ", " << samples << " samples, seed " << seed;
+          for (std::uint8_t m : a.mask) leg_pixels += m != 0;
+          ++frames;
+        }
+      }
+    }
+  std::printf("[ figures  ] %d frames, %zu leg pixels: culled and double-sided boxes render the same bits\n", frames,
+              leg_pixels);
+  EXPECT_EQ(frames, 24);
+  EXPECT_GT(leg_pixels, 24u * 1000u);  // the legs are in the images
+}
+
+// A camera next to a leg, inside its ray-casting box, looking along it: every face of the box turns its
+// inner side to the camera, so none is culled and the leg is drawn as without culling (culling the far
+// faces instead, GL_FRONT, would drop them all and the leg would vanish).
+TEST(ImpostorCullingTest, CameraInsideABoxStillSeesTheLeg) {
+  Scene scene = DefaultScene();
+  const Iso3 pose = scene.platform.T_base_effector_home();
+  const int leg = 0;
+  const Vec3 A = scene.platform.A_in_base(leg), B = pose * scene.platform.B_in_effector(leg);
+  const Vec3 u = (B - A).normalized(), side = u.unitOrthogonal();
+  const Vec3 eye = A + 0.1 * (B - A) + 1.01 * scene.platform.leg().radius_m * side;
+  const std::optional<Iso3> T_base_camera = LookAt(eye, B, side.cross(u));
+  ASSERT_TRUE(T_base_camera.has_value());
+  Camera cam = scene.cameras[0];
+  cam.intrinsics.distortion = {0, 0, 0, 0, 0};
+  cam.T_base_camera = *T_base_camera;
+  // Inside the observed section's box: within its length, nearer the axis than the box's half width
+  // (at least 1.02 R, render/scene_mesh.cc).
+  const double along = (eye - A).dot(u);
+  ASSERT_GT(along, scene.platform.leg().section_start_m);
+  ASSERT_LT(along, scene.platform.leg().section_end_m);
+  ASSERT_LT(((eye - A) - along * u).norm(), 1.02 * scene.platform.leg().radius_m);
+  for (const Shading shading : {Shading::kPhotoreal, Shading::kFlat}) {
+    Renderer culled(Options(shading, 1, true)), both(Options(shading, 1, false));
+    const RenderedImage a = culled.Render(scene, cam, cam.intrinsics, pose);
+    const RenderedImage b = both.Render(scene, cam, cam.intrinsics, pose);
+    size_t leg_pixels = 0;
+    for (std::uint8_t v : a.mask) leg_pixels += v == leg + 1;
+    EXPECT_GT(leg_pixels, a.mask.size() / 20) << ToString(shading);  // the leg fills much of the view
+    EXPECT_EQ(DifferingPixels(a, b), 0u) << ToString(shading);
+  }
+}
+
+}  // namespace
+}  // namespace sgcal
