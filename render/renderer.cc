@@ -333,6 +333,11 @@ void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
   MeshOptions coarse = options_.mesh;
   coarse.analytic_legs = false;
   coarse.body_segments = coarse.rod_segments = 48;
+  // The floor fills every shadow map (half of their cost) but can only shadow what lies below it, which
+  // a camera above it does not see: left out unless the camera or a light is below it.
+  const double floor_z = FloorHeight(scene.platform);
+  coarse.floor = !options_.exact_shortcuts || f.camera.T_base_camera.translation().z() <= floor_z;
+  for (const Light* l : f.lights) coarse.floor = coarse.floor || l->position_in_base.z() <= floor_z;
   const PlatformMesh shadow_mesh =
       BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, coarse, scene.distractors);
   gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
@@ -475,7 +480,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
     // Culling GL_BACK keeps the far faces alone, the ones whose inner side faces the camera (the box is
     // wound that way): the same image at about 3/4 of the photoreal frame's time, and from a camera
     // inside the box (or near enough that the near plane cuts its near faces) every face still drawn.
-    if (options_.cull_impostor_back_faces) {
+    if (options_.exact_shortcuts) {
       gl.Enable(GL_CULL_FACE);
       gl.CullFace(GL_BACK);
     } else {

@@ -53,9 +53,10 @@ struct RenderOptions {
   int shadow_map_size = 2048;
   bool depth = false;           // also render camera z (m) per pixel
   bool masks = false;           // also render the leg index (1..6, 0 none) per pixel
-  // Draw only the camera-facing faces of the legs' ray-casting boxes (the same image, each pixel's
-  // rays cast once instead of twice); false draws both, for tests that the images are equal.
-  bool cull_impostor_back_faces = true;
+  // Work saved without changing a bit of the image (renderer.cc): each leg's ray-casting box drawn
+  // through its far faces only, and the floor left out of the shadow maps when neither the camera nor
+  // a light is below it. false: without them, for tests that the images are the same.
+  bool exact_shortcuts = true;
   MeshOptions mesh;
   std::string Validate() const;  // empty when usable
 };

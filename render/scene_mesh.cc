@@ -158,7 +158,7 @@ PlatformMesh BuildPlatformMesh(const Platform& platform, const Iso3& T, const Is
     }
   }
   const double z = FloorHeight(platform), s = o.floor_half_size_m;
-  b.Quad(Vec3(-s, -s, z), Vec3(s, -s, z), Vec3(s, s, z), Vec3(-s, s, z), Vec3::UnitZ(), kFloor);
+  if (o.floor) b.Quad(Vec3(-s, -s, z), Vec3(s, -s, z), Vec3(s, s, z), Vec3(-s, s, z), Vec3::UnitZ(), kFloor);
   result.mesh_vertex_count = static_cast<int>(mesh.size());
   for (const Solid& c : solids) {
     if (!o.analytic_legs || c.kind != Solid::Kind::kCylinder || c.leg == 0) continue;

@@ -27,7 +27,7 @@ sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/p
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
-    render/contrast_check_test.cc render/distortion_test.cc render/impostor_culling_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
+    render/contrast_check_test.cc render/distortion_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
   list(APPEND PIPELINE_TEST_SOURCES pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
        pipeline/import_test.cc pipeline/leg_detector_test.cc pipeline/run_experiment_test.cc)
 endif()

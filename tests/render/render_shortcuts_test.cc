@@ -1,13 +1,18 @@
-// The legs are ray-cast inside boxes (render/scene_mesh.h). Drawing only the
-// box faces that face the camera must give the same image, bit for bit, as
-// drawing both sides: the far faces cover the same pixels and cast the same
-// rays, and the depth test rejected them. The faces kept are the far ones
-// (inner side towards the camera), which also cover the box from inside it.
+// The renderer's exact shortcuts (RenderOptions::exact_shortcuts) must give
+// the same image, bit for bit, as rendering without them:
+// - each leg is ray-cast inside a box (render/scene_mesh.h) drawn through its
+//   far faces only: its near faces cover the same pixels and cast the same
+//   rays, which the depth test then rejected; the far faces turn their inner
+//   side to the camera, so they also cover the box from inside it;
+// - the floor is left out of the shadow maps when neither the camera nor a
+//   light is below it (it can only shadow what lies below it).
+#include <algorithm>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
 #include "render/renderer.h"
+#include "render/scene_mesh.h"
 #include "scenes/kinematics.h"
 #include "scenes/random_scene.h"
 #include "tests/test_util.h"
@@ -24,18 +29,18 @@ size_t DifferingPixels(const RenderedImage& a, const RenderedImage& b) {
   return n;
 }
 
-RenderOptions Options(Shading shading, int samples, bool cull) {
+RenderOptions Options(Shading shading, int samples, bool shortcuts) {
   RenderOptions o;
   o.shading = shading;
   o.samples_per_pixel = samples;
   o.depth = o.masks = true;
-  o.cull_impostor_back_faces = cull;
+  o.exact_shortcuts = shortcuts;
   return o;
 }
 
 // Seeded random platforms and cameras (0.1-1.5 m, 4-16 mm lenses), photoreal and flat, one pass with exact
 // coverage and 4 supersampling passes, at two poses each.
-TEST(ImpostorCullingTest, CulledBoxesGiveTheSameImageBitForBit) {
+TEST(RenderShortcutsTest, GiveTheSameImageBitForBit) {
   int frames = 0;
   size_t leg_pixels = 0;
   for (const Shading shading : {Shading::kPhotoreal, Shading::kFlat})
@@ -55,7 +60,7 @@ TEST(ImpostorCullingTest, CulledBoxesGiveTheSameImageBitForBit) {
         }
       }
     }
-  std::printf("[ figures  ] %d frames, %zu leg pixels: culled and double-sided boxes render the same bits\n", frames,
+  std::printf("[ figures  ] %d frames, %zu leg pixels: the same bits with and without the shortcuts\n", frames,
               leg_pixels);
   EXPECT_EQ(frames, 24);
   EXPECT_GT(leg_pixels, 24u * 1000u);  // the legs are in the images
@@ -64,7 +69,7 @@ TEST(ImpostorCullingTest, CulledBoxesGiveTheSameImageBitForBit) {
 // A camera next to a leg, inside its ray-casting box, looking along it: every face of the box turns its
 // inner side to the camera, so none is culled and the leg is drawn as without culling (culling the far
 // faces instead, GL_FRONT, would drop them all and the leg would vanish).
-TEST(ImpostorCullingTest, CameraInsideABoxStillSeesTheLeg) {
+TEST(RenderShortcutsTest, CameraInsideABoxStillSeesTheLeg) {
   Scene scene = DefaultScene();
   const Iso3 pose = scene.platform.T_base_effector_home();
   const int leg = 0;
@@ -91,6 +96,30 @@ TEST(ImpostorCullingTest, CameraInsideABoxStillSeesTheLeg) {
     EXPECT_GT(leg_pixels, a.mask.size() / 20) << ToString(shading);  // the leg fills much of the view
     EXPECT_EQ(DifferingPixels(a, b), 0u) << ToString(shading);
   }
+}
+
+// A light below the floor: the floor shadows everything above it from that light, so it stays in the
+// shadow maps (left out, the legs would be lit through it).
+TEST(RenderShortcutsTest, FloorStaysInTheShadowMapsOfALightBelowIt) {
+  Scene scene = DefaultScene();
+  scene.lights.erase(std::remove_if(scene.lights.begin(), scene.lights.end(),
+                                    [](const Light& l) { return l.type != Light::Type::kPoint; }),
+                     scene.lights.end());
+  ASSERT_EQ(scene.lights.size(), 1u);
+  scene.lights[0].position_in_base = Vec3(1.5, -1.0, FloorHeight(scene.platform) - 0.05);  // off the base plate
+  const Iso3 pose = scene.platform.T_base_effector_home();
+  const Camera& cam = scene.cameras[0];
+  Renderer with(Options(Shading::kPhotoreal, 1, true)), without(Options(Shading::kPhotoreal, 1, false));
+  const RenderedImage a = with.Render(scene, cam, cam.intrinsics, pose);
+  const RenderedImage b = without.Render(scene, cam, cam.intrinsics, pose);
+  EXPECT_EQ(DifferingPixels(a, b), 0u);
+  // And the legs are dark: no light reaches them.
+  double leg_sum = 0.0;
+  size_t leg_pixels = 0;
+  for (size_t i = 0; i < a.mask.size(); ++i)
+    if (a.mask[i] != 0) leg_sum += static_cast<double>(a.value[i]), ++leg_pixels;
+  ASSERT_GT(leg_pixels, 1000u);
+  EXPECT_EQ(leg_sum, 0.0);
 }
 
 }  // namespace
