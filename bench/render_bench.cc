@@ -1,7 +1,9 @@
 // Time per 1024x768 frame of the default scene: flat and photoreal at the
 // default (one pass, exact coverage) and at 16 supersampling passes, the
 // sensor model alone (1 and 2 threads), and a whole frame with its PNG
-// (render + sensor + encode + write).
+// (render + sensor + encode + write). The ...WithoutShortcuts variants render
+// without RenderOptions::exact_shortcuts (the same image, as before them):
+// the before and after of that work in one run.
 //   build/bin/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <filesystem>
 
@@ -21,8 +23,9 @@ const Scene& TheScene() {
   return s;
 }
 
-void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa = 1) {
+void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa = 1, bool shortcuts = true) {
   RenderOptions o;
+  o.exact_shortcuts = shortcuts;
   o.shading = shading;
   o.samples_per_pixel = samples;
   o.msaa_samples = msaa;
@@ -36,12 +39,16 @@ void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa
 // The default: one pass, exact coverage of the legs' silhouettes.
 void BM_RenderFlat(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 1); }
 void BM_RenderPhotoreal(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1); }
+void BM_RenderFlatWithoutShortcuts(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 1, 1, false); }
+void BM_RenderPhotorealWithoutShortcuts(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1, 1, false); }
 // Supersampling: 16 point-sampled passes (the former default), and 4 passes of 4-sample MSAA.
 void BM_RenderFlat16(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 16); }
 void BM_RenderPhotoreal16(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16); }
 void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16, 4); }
 BENCHMARK(BM_RenderFlat)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFlatWithoutShortcuts)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotorealWithoutShortcuts)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlat16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16Msaa4)->Unit(benchmark::kMillisecond);
@@ -57,8 +64,10 @@ void BM_SensorModel(benchmark::State& state) {
 }
 BENCHMARK(BM_SensorModel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-void BM_PhotorealFrameWithPng(benchmark::State& state) {
-  Renderer r(RenderOptions{});
+void PhotorealFrameWithPng(benchmark::State& state, bool shortcuts) {
+  RenderOptions o;
+  o.exact_shortcuts = shortcuts;
+  Renderer r(o);
   const Scene& s = TheScene();
   const std::string path = (std::filesystem::temp_directory_path() / "sgcal_render_bench.png").string();
   std::uint64_t key = 0;
@@ -69,7 +78,10 @@ void BM_PhotorealFrameWithPng(benchmark::State& state) {
   }
   std::filesystem::remove(path);
 }
+void BM_PhotorealFrameWithPng(benchmark::State& state) { PhotorealFrameWithPng(state, true); }
+void BM_PhotorealFrameWithPngWithoutShortcuts(benchmark::State& state) { PhotorealFrameWithPng(state, false); }
 BENCHMARK(BM_PhotorealFrameWithPng)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PhotorealFrameWithPngWithoutShortcuts)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace sgcal
