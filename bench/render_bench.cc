@@ -45,6 +45,9 @@ void BM_RenderPhotorealWithoutShortcuts(benchmark::State& state) { RenderFrame(s
 void BM_RenderFlat16(benchmark::State& state) { RenderFrame(state, Shading::kFlat, 16); }
 void BM_RenderPhotoreal16(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16); }
 void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 16, 4); }
+void BM_RenderPhotoreal16WithoutShortcuts(benchmark::State& state) {
+  RenderFrame(state, Shading::kPhotoreal, 16, 1, false);
+}
 BENCHMARK(BM_RenderFlat)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlatWithoutShortcuts)->Unit(benchmark::kMillisecond);
@@ -52,6 +55,7 @@ BENCHMARK(BM_RenderPhotorealWithoutShortcuts)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlat16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal16Msaa4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotoreal16WithoutShortcuts)->Unit(benchmark::kMillisecond);
 
 void BM_SensorModel(benchmark::State& state) {
   std::vector<float> Y(1024 * 768);

@@ -138,7 +138,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));
-  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 12 point-sampled passes: 60 s on 2 cores, method ml dX 0.043 mm; 1: one pass with exact coverage of the legs' silhouettes, 24 s, dX 0.027-0.076 mm over seeds 1-3)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 12 point-sampled passes: 40-47 s on 2 cores, method ml dX 0.041 mm; 1: one pass with exact coverage of the legs' silhouettes, 12 s, dX 0.027-0.081 mm over 4 seeds)")->check(CLI::Range(1, 4096));
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
       ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")
