@@ -350,18 +350,11 @@ void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
   gl.Disable(GL_BLEND);
   gl.Enable(GL_POLYGON_OFFSET_FILL);
   gl.PolygonOffset(2.0f, 4.0f);
-  const Vec3 target(0.0, 0.0, 0.5 * scene.platform.T_base_effector_home().translation().z());
+  const Vec3 target = ShadowTarget(scene.platform);
+  const double radius_m = ShadowCasterRadius(shadow_mesh, target);
+  const int S = options_.shadow_map_size;
   for (size_t i = 0; i < f.lights.size(); ++i) {
-    const Vec3& eye = f.lights[i]->position_in_base;
-    const auto T_base_light =
-        LookAt(eye, target, std::abs((target - eye).normalized().z()) > 0.99 ? Vec3::UnitX() : Vec3::UnitZ());
-    SGCAL_CHECK(T_base_light.has_value(), "light at the platform centre");
-    const double d = (target - eye).norm();
-    const double half = std::asin(std::min(0.95, 0.7 / d));
-    const int S = options_.shadow_map_size;
-    const double focal = 0.5 * S / std::tan(half);
-    f.light_vp[i] =
-        ProjectionFromK(focal, focal, 0.5 * (S - 1), 0.5 * (S - 1), S, S) * T_base_light->inverse().matrix().cast<float>();
+    f.light_vp[i] = ShadowViewProjection(f.lights[i]->position_in_base, target, radius_m, S);
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.shadow_fbo[i]);
     gl.Viewport(0, 0, S, S);
     gl.Clear(GL_DEPTH_BUFFER_BIT);
@@ -369,6 +362,30 @@ void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(shadow_mesh.vertices.size()));
   }
   gl.Disable(GL_POLYGON_OFFSET_FILL);
+}
+
+Vec3 ShadowTarget(const Platform& platform) {
+  return Vec3(0.0, 0.0, 0.5 * platform.T_base_effector_home().translation().z());
+}
+
+double ShadowCasterRadius(const PlatformMesh& casters, const Vec3& target_in_base) {
+  double r2 = 0.0;
+  for (const MeshVertex& v : casters.vertices)
+    if (v.material != kFloor)
+      r2 = std::max(r2, (Vec3(v.p_base[0], v.p_base[1], v.p_base[2]) - target_in_base).squaredNorm());
+  return std::max(0.7, 1.01 * std::sqrt(r2));
+}
+
+Eigen::Matrix4f ShadowViewProjection(const Vec3& light_in_base, const Vec3& target_in_base, double radius_m, int size) {
+  const Vec3& eye = light_in_base;
+  const auto T_base_light = LookAt(eye, target_in_base,
+                                   std::abs((target_in_base - eye).normalized().z()) > 0.99 ? Vec3::UnitX() : Vec3::UnitZ());
+  SGCAL_CHECK(T_base_light.has_value(), "light at the platform centre");
+  const double d = (target_in_base - eye).norm();
+  const double half = std::asin(std::min(0.95, radius_m / d));
+  const double focal = 0.5 * size / std::tan(half);
+  return ProjectionFromK(focal, focal, 0.5 * (size - 1), 0.5 * (size - 1), size, size) *
+         T_base_light->inverse().matrix().cast<float>();
 }
 
 // Uniforms shared by the mesh and cylinder programs: materials, lights, camera.

@@ -71,6 +71,18 @@ struct RenderedImage {
   std::vector<std::uint8_t> material;  // MaterialSlot at the pixel centre (with the mask)
 };
 
+// Shadow maps: one per point or area light, looking from the light at
+// ShadowTarget (the axis, at half the home pose's height) through a square
+// frustum that holds the sphere of ShadowCasterRadius around it: every vertex
+// of the casters (the coarse shadow mesh, the floor aside: it shadows only
+// what lies below it, or, from a light below it, all), 1 % beyond, and at least 0.7 m (the
+// former fixed radius, which left the outer parts of platforms larger than it
+// without shadows). Half angle asin(radius / distance), at most asin(0.95)
+// when the light is that near. Texels outside the map count as lit.
+Vec3 ShadowTarget(const Platform& platform);
+double ShadowCasterRadius(const PlatformMesh& casters, const Vec3& target_in_base);
+Eigen::Matrix4f ShadowViewProjection(const Vec3& light_in_base, const Vec3& target_in_base, double radius_m, int size);
+
 // The sub-pixel offsets of the N accumulation passes, each in [-0.5, 0.5).
 std::vector<Eigen::Vector2d> SupersamplingOffsets(int n);
 

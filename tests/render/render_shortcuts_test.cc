@@ -6,6 +6,7 @@
 //   side to the camera, so they also cover the box from inside it;
 // - the floor is left out of the shadow maps when neither the camera nor a
 //   light is below it (it can only shadow what lies below it).
+// And the shadow maps hold every caster, whatever the platform's size.
 #include <algorithm>
 #include <cstdio>
 
@@ -120,6 +121,48 @@ TEST(RenderShortcutsTest, FloorStaysInTheShadowMapsOfALightBelowIt) {
     if (a.mask[i] != 0) leg_sum += static_cast<double>(a.value[i]), ++leg_pixels;
   ASSERT_GT(leg_pixels, 1000u);
   EXPECT_EQ(leg_sum, 0.0);
+}
+
+// Every shadow caster lies inside every light's shadow map, on seeded random platforms of 0.1-1.5 m at
+// their planned poses: the map's frustum grows with the platform. The former fixed 0.7 m radius left
+// parts of the larger ones outside (counted, and expected on at least one of them).
+TEST(ShadowMapTest, HoldsEveryCasterOfPlatformsOfAnySize) {
+  int scenes_missed_at_07 = 0, vertices = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const Scene scene = RandomScene(seed);
+    PosePlan plan = scene.pose_plan;
+    plan.count = 3;
+    const Vec3 target = ShadowTarget(scene.platform);
+    bool missed_at_07 = false;
+    for (const Iso3& pose : ResolvePosePlan(scene.platform, plan, seed)) {
+      MeshOptions coarse;
+      coarse.analytic_legs = false;
+      coarse.body_segments = coarse.rod_segments = 48;
+      coarse.floor = false;
+      const PlatformMesh casters =
+          BuildPlatformMesh(scene.platform, pose, scene.cameras[0].T_camera_base(), coarse, scene.distractors);
+      const double radius = ShadowCasterRadius(casters, target);
+      for (const Light& light : scene.lights) {
+        if (light.type == Light::Type::kEnvironment) continue;
+        if ((light.position_in_base - target).norm() * 0.95 <= radius) continue;  // a light amid the platform
+        const Eigen::Matrix4f vp = ShadowViewProjection(light.position_in_base, target, radius, 2048);
+        const Eigen::Matrix4f vp07 = ShadowViewProjection(light.position_in_base, target, 0.7, 2048);
+        for (const MeshVertex& v : casters.vertices) {
+          const Eigen::Vector4f p(v.p_base[0], v.p_base[1], v.p_base[2], 1.0f);
+          const Eigen::Vector4f c = vp * p, c07 = vp07 * p;
+          ASSERT_GT(c.w(), 0.0f) << "seed " << seed;
+          EXPECT_LE(std::abs(c.x()), c.w()) << "seed " << seed;
+          EXPECT_LE(std::abs(c.y()), c.w()) << "seed " << seed;
+          missed_at_07 = missed_at_07 || std::abs(c07.x()) > c07.w() || std::abs(c07.y()) > c07.w();
+          ++vertices;
+        }
+      }
+    }
+    scenes_missed_at_07 += missed_at_07;
+  }
+  std::printf("[ figures  ] %d caster vertices inside their shadow maps; with the former 0.7 m, %d of 12 scenes had "
+              "casters outside\n", vertices, scenes_missed_at_07);
+  EXPECT_GE(scenes_missed_at_07, 1);
 }
 
 }  // namespace
