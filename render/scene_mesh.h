@@ -68,7 +68,7 @@ struct MeshOptions {
   int sphere_segments = 32;
   int plate_segments = 256;
   double floor_half_size_m = 4.0;
-  bool floor = true;  // the floor quad (the shadow maps leave it out when no light is below it)
+  bool floor = true;  // the floor quad (the shadow maps leave it out unless the camera or a light is below it)
   // Impostor boxes grow by this many metres per metre of camera depth beyond
   // the radius (the renderer asks for 1.5 px, so that exact coverage reaches
   // every pixel the silhouette touches).
