@@ -325,21 +325,17 @@ void Renderer::PrepareTargets(int W, int H) {
 }
 
 // Shadow maps, one per point or area light, from the light towards the
-// platform; the legs are meshed coarsely for them (shadows need no exact edge).
+// platform, drawn from ShadowCasterMesh.
 void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const Scene& scene = f.scene;
-  MeshOptions coarse = options_.mesh;
-  coarse.analytic_legs = false;
-  coarse.body_segments = coarse.rod_segments = 48;
   // The floor fills every shadow map (half of their cost) but can only shadow what lies below it, which
   // a camera above it does not see: left out unless the camera or a light is below it.
   const double floor_z = FloorHeight(scene.platform);
-  coarse.floor = !options_.exact_shortcuts || f.camera.T_base_camera.translation().z() <= floor_z;
-  for (const Light* l : f.lights) coarse.floor = coarse.floor || l->position_in_base.z() <= floor_z;
-  const PlatformMesh shadow_mesh =
-      BuildPlatformMesh(scene.platform, T_base_effector, f.T_camera_base, coarse, scene.distractors);
+  bool with_floor = !options_.exact_shortcuts || f.camera.T_base_camera.translation().z() <= floor_z;
+  for (const Light* l : f.lights) with_floor = with_floor || l->position_in_base.z() <= floor_z;
+  const PlatformMesh shadow_mesh = ShadowCasterMesh(scene, T_base_effector, f.T_camera_base, options_.mesh, with_floor);
   gl.BindBuffer(GL_ARRAY_BUFFER, g.shadow_vbo);
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shadow_mesh.vertices.size() * sizeof(MeshVertex)),
                 shadow_mesh.vertices.data(), GL_STREAM_DRAW);
@@ -362,6 +358,14 @@ void Renderer::DrawShadowMaps(Frame& f, const Iso3& T_base_effector) {
     gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(shadow_mesh.vertices.size()));
   }
   gl.Disable(GL_POLYGON_OFFSET_FILL);
+}
+
+PlatformMesh ShadowCasterMesh(const Scene& scene, const Iso3& T_base_effector, const Iso3& T_camera_base,
+                              MeshOptions options, bool with_floor) {
+  options.analytic_legs = false;
+  options.body_segments = options.rod_segments = 48;
+  options.floor = with_floor;
+  return BuildPlatformMesh(scene.platform, T_base_effector, T_camera_base, options, scene.distractors);
 }
 
 Vec3 ShadowTarget(const Platform& platform) {

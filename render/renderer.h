@@ -79,6 +79,10 @@ struct RenderedImage {
 // former fixed radius, which left the outer parts of platforms larger than it
 // without shadows). Half angle asin(radius / distance), at most asin(0.95)
 // when the light is that near. Texels outside the map count as lit.
+// The casters: the scene's parts meshed coarsely (48-segment legs: shadows need no exact edge), the
+// floor only `with_floor`.
+PlatformMesh ShadowCasterMesh(const Scene& scene, const Iso3& T_base_effector, const Iso3& T_camera_base,
+                              MeshOptions options, bool with_floor);
 Vec3 ShadowTarget(const Platform& platform);
 double ShadowCasterRadius(const PlatformMesh& casters, const Vec3& target_in_base);
 Eigen::Matrix4f ShadowViewProjection(const Vec3& light_in_base, const Vec3& target_in_base, double radius_m, int size);

@@ -135,12 +135,7 @@ TEST(ShadowMapTest, HoldsEveryCasterOfPlatformsOfAnySize) {
     const Vec3 target = ShadowTarget(scene.platform);
     bool missed_at_07 = false;
     for (const Iso3& pose : ResolvePosePlan(scene.platform, plan, seed)) {
-      MeshOptions coarse;
-      coarse.analytic_legs = false;
-      coarse.body_segments = coarse.rod_segments = 48;
-      coarse.floor = false;
-      const PlatformMesh casters =
-          BuildPlatformMesh(scene.platform, pose, scene.cameras[0].T_camera_base(), coarse, scene.distractors);
+      const PlatformMesh casters = ShadowCasterMesh(scene, pose, scene.cameras[0].T_camera_base(), MeshOptions{}, false);
       const double radius = ShadowCasterRadius(casters, target);
       for (const Light& light : scene.lights) {
         if (light.type == Light::Type::kEnvironment) continue;
