@@ -23,8 +23,10 @@ const Scene& TheScene() {
   return s;
 }
 
-void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa = 1, bool shortcuts = true) {
+void RenderFrame(benchmark::State& state, Shading shading, int samples, int msaa = 1, bool shortcuts = true,
+                 int edge_samples = 0) {
   RenderOptions o;
+  o.edge_samples = edge_samples;
   o.exact_shortcuts = shortcuts;
   o.shading = shading;
   o.samples_per_pixel = samples;
@@ -48,6 +50,12 @@ void BM_RenderPhotoreal16Msaa4(benchmark::State& state) { RenderFrame(state, Sha
 void BM_RenderPhotoreal16WithoutShortcuts(benchmark::State& state) {
   RenderFrame(state, Shading::kPhotoreal, 16, 1, false);
 }
+// sgcal run's renderer: the one pass, then 12 point-sampled passes shaded within 6 px of the outlines only,
+// against 12 passes everywhere (the former default) in the same run.
+void BM_RenderPhotorealEdge12(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 1, 1, true, 12); }
+void BM_RenderPhotoreal12(benchmark::State& state) { RenderFrame(state, Shading::kPhotoreal, 12); }
+BENCHMARK(BM_RenderPhotorealEdge12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderPhotoreal12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlat)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderPhotoreal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderFlatWithoutShortcuts)->Unit(benchmark::kMillisecond);

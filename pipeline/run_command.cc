@@ -27,9 +27,9 @@ struct RunArgs {
   std::string scene_file, out = "sgcal-run", expect, detector = "model", axis_point = "ls", shading = "photoreal",
       methods = "ml,paper";
   std::optional<std::uint64_t> seed;
-  int shots = 3, samples = 12, threads = 2, accuracy_poses = 10;
+  int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
-  bool overlays = false, force = false, width_rescue = false;
+  bool overlays = false, force = false, width_rescue = false, edge_samples_given = false;
 };
 
 void RunRun(const RunArgs& a) {
@@ -48,6 +48,10 @@ void RunRun(const RunArgs& a) {
   o.shading = ParseShading(a.shading);
   o.shots = a.shots;
   o.samples_per_pixel = a.samples;
+  if (a.samples > 1 && a.edge_samples_given && a.edge_samples > 0)
+    throw InputError(fmt::format("--edge-samples: expected 0 with --samples {} (the edge passes refine the one pass of "
+                                 "--samples 1), got {}", a.samples, a.edge_samples));
+  o.edge_samples = a.samples > 1 ? 0 : a.edge_samples;
   o.threads = a.threads;
   o.accuracy_poses = a.accuracy_poses;
   o.perturbation_m = a.perturbation_mm * 1e-3;
@@ -138,7 +142,8 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));
-  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 12 point-sampled passes: 40-47 s on 2 cores, method ml dX 0.041 mm; 1: one pass with exact coverage of the legs' silhouettes, 12 s, dX 0.027-0.081 mm over 4 seeds)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 1: one pass with exact coverage of the legs' silhouettes, refined near the outlines by --edge-samples; N > 1: N point-sampled passes everywhere, 12: 40-47 s on 2 cores, method ml dX 0.041 mm)")->check(CLI::Range(1, 4096));
+  cmd->add_option_function<int>("--edge-samples", [a](int n) { a->edge_samples = n, a->edge_samples_given = true; }, "Point-sampled passes shaded only within 6 px of the legs' outlines, after the one pass (default 12 with --samples 1, 0 with --samples N > 1: 32-34 s, dX 0.044 mm; 0: the one pass alone, 11-12 s, dX 0.027-0.081 mm over 4 seeds)")->check(CLI::Range(0, 4096));
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
       ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")

@@ -82,6 +82,10 @@ std::string RunExperimentOptions::Validate() const {
   if (shots < 1 || shots > 100) return fmt::format("shots: expected 1..100, got {}", shots);
   if (samples_per_pixel < 1 || samples_per_pixel > 4096)
     return fmt::format("samples per pixel: expected 1..4096, got {}", samples_per_pixel);
+  if (edge_samples < 0 || edge_samples > 4096) return fmt::format("edge samples: expected 0..4096, got {}", edge_samples);
+  if (edge_samples > 0 && samples_per_pixel != 1)
+    return fmt::format("edge samples: expected 1 sample per pixel with them (the one pass they refine), got {}",
+                       samples_per_pixel);
   if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
   if (accuracy_poses < 1 || accuracy_poses > 100000)
     return fmt::format("accuracy poses: expected 1..100000, got {}", accuracy_poses);
@@ -143,6 +147,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   DatasetOptions d;
   d.render.shading = o.shading;
   d.render.samples_per_pixel = o.samples_per_pixel;
+  d.render.edge_samples = o.edge_samples;
   d.shots = o.shots;
   d.threads = o.threads;
   d.encoder_noise_m = o.encoder_noise_m;
@@ -180,6 +185,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"axis_point", ToString(o.axis_point)},
               {"shots", o.shots},
               {"samples_per_pixel", o.samples_per_pixel},
+              {"edge_samples", o.edge_samples},
               {"perturbation_m", o.perturbation_m},
               {"encoder_noise_m", o.encoder_noise_m},
               {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}},

@@ -120,6 +120,12 @@ std::string RenderOptions::Validate() const {
   if (samples_per_pixel % msaa_samples != 0)
     return fmt::format("samples_per_pixel: expected a multiple of msaa_samples ({}), got {}", msaa_samples,
                        samples_per_pixel);
+  if (edge_samples < 0 || edge_samples > 4096) return fmt::format("edge_samples: expected 0..4096, got {}", edge_samples);
+  if (edge_samples > 0 && (samples_per_pixel != 1 || msaa_samples != 1))
+    return fmt::format("edge_samples: expected samples_per_pixel = 1 and msaa_samples = 1 with it, got {} and {}",
+                       samples_per_pixel, msaa_samples);
+  if (!(edge_band_px > 0.0 && edge_band_px <= 1000.0))
+    return fmt::format("edge_band_px: expected in (0, 1000], got {}", edge_band_px);
   if (shadow_map_size < 64 || shadow_map_size > 8192)
     return fmt::format("shadow_map_size: expected 64..8192, got {}", shadow_map_size);
   if (mesh.body_segments < 16) return fmt::format("mesh.body_segments: expected >= 16, got {}", mesh.body_segments);
@@ -153,10 +159,11 @@ std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int m) {
 }
 
 struct Renderer::Gl {
-  GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
+  GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0, band_depth = 0;  // [mode]: flat, photoreal, info
   GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
   int width = 0, height = 0;
   GLuint pass_color = 0, pass_depth = 0, pass_fbo = 0, accum_color = 0, accum_fbo = 0, info_color = 0, info_fbo = 0;
+  GLuint band = 0;  // R8: 1 where the edge passes shade (edge_samples)
   GLuint ms_color = 0, ms_depth = 0, ms_fbo = 0;  // MSAA pass target, resolved into pass_color
   GLuint shadow_depth[kMaxLights] = {}, shadow_fbo[kMaxLights] = {};
 };
@@ -173,8 +180,17 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
     gl_->cylinder[m] =
         Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
   }
+  for (int m = 0; m < 3; ++m)  // the edge band's mask on its own unit (a sampler2D must not share the shadows')
+    for (const GLuint program : {gl_->mesh[m], gl_->cylinder[m]}) {
+      gl.UseProgram(program);
+      gl.Uniform1i(gl.GetUniformLocation(program, "u_band_mask"), kMaxLights + 1);
+      gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 0);
+    }
   gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
   gl_->accumulate = Link(gl, shaders::kFullscreenVertex, {shaders::kAccumulateFragment});
+  gl_->band_depth = Link(gl, shaders::kFullscreenVertex, {shaders::kBandDepthFragment});
+  gl.UseProgram(gl_->band_depth);
+  gl.Uniform1i(gl.GetUniformLocation(gl_->band_depth, "u_band_mask"), kMaxLights + 1);
   gl.GenVertexArrays(1, &gl_->empty_vao);
   for (auto [vao, vbo] : {std::pair{&gl_->vao, &gl_->vbo}, std::pair{&gl_->shadow_vao, &gl_->shadow_vbo}}) {
     gl.GenVertexArrays(1, vao);
@@ -220,6 +236,7 @@ struct Renderer::Frame {
   bool flat = false;
   int mode = 0;                              // shading program: 0 flat, 1 photoreal (2: depth and masks)
   bool analytic = false;                     // one pass, exact coverage of the cylinders' silhouettes
+  bool band = false;                         // the edge band's passes (edge_samples)
   std::vector<size_t> far_to_near;           // the cylinders in drawing order
   std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
   Eigen::Matrix4f light_vp[kMaxLights];      // their shadow-map view-projections
@@ -275,8 +292,9 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
     if (l.type != Light::Type::kEnvironment && f.lights.size() < kMaxLights) f.lights.push_back(&l);
   if (!f.flat && !f.lights.empty()) DrawShadowMaps(f, T_base_effector);
   SetSharedUniforms(f);
-  const unsigned image_fbo = AccumulatePasses(f);
+  const unsigned image_fbo = AccumulatePasses(f, options_.samples_per_pixel);
   RenderedImage out = ReadBack(f, image_fbo);
+  if (options_.edge_samples > 0) EdgeBandPasses(f, &out);
   const GLenum error = gl.GetError();
   if (error != GL_NO_ERROR) throw RunError(fmt::format("renderer: OpenGL error 0x{:x}", error));
   return out;
@@ -290,8 +308,8 @@ void Renderer::PrepareTargets(int W, int H) {
     if (g.pass_fbo) {
       const GLuint fbos[3] = {g.pass_fbo, g.accum_fbo, g.info_fbo};
       gl.DeleteFramebuffers(3, fbos);
-      const GLuint textures[4] = {g.pass_color, g.pass_depth, g.accum_color, g.info_color};
-      gl.DeleteTextures(4, textures);
+      const GLuint textures[5] = {g.pass_color, g.pass_depth, g.accum_color, g.info_color, g.band};
+      gl.DeleteTextures(5, textures);
     }
     g.pass_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
     g.pass_depth = MakeTexture(gl, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT, W, H);
@@ -319,6 +337,9 @@ void Renderer::PrepareTargets(int W, int H) {
     }
     g.accum_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
     g.accum_fbo = MakeFramebuffer(gl, g.accum_color, 0);
+    g.band = MakeTexture(gl, GL_R8, GL_RED, GL_UNSIGNED_BYTE, W, H);
+    gl.ActiveTexture(GL_TEXTURE0 + kMaxLights + 1);
+    gl.BindTexture(GL_TEXTURE_2D, g.band);
     g.width = W;
     g.height = H;
   }
@@ -515,13 +536,12 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
 }
 
 // The supersampling (or MSAA) passes, each added into the accumulation buffer with weight 1 / passes.
-unsigned Renderer::AccumulatePasses(const Frame& f) {
+unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const bool msaa = options_.msaa_samples > 1;
   const std::vector<Eigen::Vector2d> offsets =
-      msaa ? MsaaPassOffsets(options_.samples_per_pixel / options_.msaa_samples, options_.msaa_samples)
-           : SupersamplingOffsets(options_.samples_per_pixel);
+      msaa ? MsaaPassOffsets(samples / options_.msaa_samples, options_.msaa_samples) : SupersamplingOffsets(samples);
   // One point-sampled pass (exact coverage included) is read from the pass target itself: accumulating
   // it with weight 1 would only copy it (0 + 1 x v = v in float).
   const bool single = !msaa && offsets.size() == 1;
@@ -538,6 +558,13 @@ unsigned Renderer::AccumulatePasses(const Frame& f) {
     gl.ClearColor(f.background, f.background, f.background, 1.0f);
     gl.ClearDepth(1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (f.band) {  // depth 0 outside the band: the meshes' fragments there fail the depth test before shading
+      gl.Enable(GL_DEPTH_TEST);
+      gl.DepthFunc(GL_ALWAYS);
+      gl.UseProgram(g.band_depth);
+      gl.BindVertexArray(g.empty_vao);
+      gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    }
     if (!f.flat && !f.analytic) {
       // Supersampling: this pass's point on each area light (stratified like the pixel samples).
       for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
@@ -579,6 +606,67 @@ unsigned Renderer::AccumulatePasses(const Frame& f) {
   }
   gl.Disable(GL_BLEND);
   return single ? g.pass_fbo : g.accum_fbo;
+}
+
+// Supersampling near the outlines (edge_samples): the band of pixels whose centre lies within edge_band_px
+// of a cylinder's outline segment, drawn again in edge_samples point-sampled passes (every other fragment
+// discarded before it is shaded), their mean replacing the one pass's value there.
+void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const int W = f.W, H = f.H;
+  const double band = options_.edge_band_px;
+  std::vector<std::uint8_t> mask(static_cast<size_t>(W) * static_cast<size_t>(H), 0);  // GL rows: bottom first
+  bool any = false;
+  for (const CylinderImpostor& c : f.mesh.cylinders) {
+    const std::optional<LegImage> image = ProjectLeg(f.k, c.start_camera, c.u_camera, c.radius_m, 0.0, c.length_m);
+    if (!image) continue;
+    for (const auto& segment : image->segments_px) {
+      const Vec2 a = segment[0], d = segment[1] - segment[0];
+      const double d2 = std::max(d.squaredNorm(), 1e-12);
+      const int u0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), a.x() + d.x()) - band)));
+      const int u1 = std::min(W - 1, static_cast<int>(std::ceil(std::max(a.x(), a.x() + d.x()) + band)));
+      const int v0 = std::max(0, static_cast<int>(std::floor(std::min(a.y(), a.y() + d.y()) - band)));
+      const int v1 = std::min(H - 1, static_cast<int>(std::ceil(std::max(a.y(), a.y() + d.y()) + band)));
+      for (int v = v0; v <= v1; ++v)
+        for (int u = u0; u <= u1; ++u) {
+          const Vec2 p(u, v);
+          const double t = std::clamp((p - a).dot(d) / d2, 0.0, 1.0);
+          if ((p - a - t * d).squaredNorm() <= band * band) {
+            mask[static_cast<size_t>(H - 1 - v) * static_cast<size_t>(W) + static_cast<size_t>(u)] = 255;
+            any = true;
+          }
+        }
+    }
+  }
+  if (!any) return;
+  gl.ActiveTexture(GL_TEXTURE0 + kMaxLights + 1);
+  gl.BindTexture(GL_TEXTURE_2D, g.band);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, W, H, 0, GL_RED, GL_UNSIGNED_BYTE, mask.data());
+  f.analytic = false;
+  f.band = true;
+  SetSharedUniforms(f);
+  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
+    gl.UseProgram(program);
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 1);
+  }
+  const unsigned fbo = AccumulatePasses(f, options_.edge_samples);
+  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
+    gl.UseProgram(program);
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 0);
+  }
+  f.analytic = true;
+  f.band = false;
+  const size_t row = static_cast<size_t>(W), pixels = row * static_cast<size_t>(H);
+  const std::unique_ptr<float[]> buffer(new float[pixels]);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
+  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, W, H, GL_RED, GL_FLOAT, buffer.get());
+  for (size_t r = 0; r < static_cast<size_t>(H); ++r)
+    for (size_t c = 0; c < row; ++c)
+      if (mask[r * row + c]) out->value[(static_cast<size_t>(H) - 1 - r) * row + c] = buffer[r * row + c];
 }
 
 // The accumulated image, and depth and masks when asked for, rows flipped so that v points down.

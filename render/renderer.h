@@ -57,6 +57,12 @@ struct RenderOptions {
   // through its far faces only, and the floor left out of the shadow maps when neither the camera nor
   // a light is below it. false: without them, for tests that the images are the same.
   bool exact_shortcuts = true;
+  // Supersampling near the cylinders' outlines only (with samples_per_pixel = 1): after the one pass with
+  // exact coverage, edge_samples point-sampled passes (as samples_per_pixel = edge_samples would draw them)
+  // are shaded only at the pixels whose centre lies within edge_band_px of an outline segment of a cylinder,
+  // and replace the first pass's values there. 0: off.
+  int edge_samples = 0;
+  double edge_band_px = 6.0;
   MeshOptions mesh;
   std::string Validate() const;  // empty when usable
 };
@@ -120,7 +126,8 @@ class Renderer {
   void DrawShadowMaps(Frame& frame, const Iso3& T_base_effector);
   void SetSharedUniforms(const Frame& frame);
   void DrawScene(const Frame& frame, int program_mode, double cx, double cy);
-  unsigned AccumulatePasses(const Frame& frame);  // the framebuffer that holds the image
+  unsigned AccumulatePasses(const Frame& frame, int samples);  // the framebuffer that holds the image
+  void EdgeBandPasses(Frame& frame, RenderedImage* image);     // edge_samples > 0
   RenderedImage ReadBack(const Frame& frame, unsigned image_fbo);
   RenderOptions options_;
   std::unique_ptr<GlContext> context_;

@@ -27,7 +27,7 @@ sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/p
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
-    render/contrast_check_test.cc render/distortion_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
+    render/contrast_check_test.cc render/distortion_test.cc render/edge_band_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
   list(APPEND PIPELINE_TEST_SOURCES pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
        pipeline/import_test.cc pipeline/leg_detector_test.cc pipeline/run_experiment_test.cc)
 endif()
@@ -114,6 +114,8 @@ if(SGCAL_BUILD_RENDER)
            --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
   add_test(NAME cli.run_bad_methods COMMAND ${CLI_TEST} 2 "expected paper and/or ml" --
            ${SGCAL_BIN} run --methods paper,best --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  add_test(NAME cli.run_edge_samples_need_one_pass COMMAND ${CLI_TEST} 2 "--edge-samples: expected 0 with --samples 12" --
+           ${SGCAL_BIN} run --samples 12 --edge-samples 4 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
   # The whole pipeline on a small scene against its committed baseline (sgcal run --expect).
   add_test(NAME cli.run_small_expect COMMAND ${CLI_TEST} 0 "every figure within tolerance of the baseline" --
            ${SGCAL_BIN} -q run --scene ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml --shots 1 --samples 8

@@ -27,6 +27,21 @@ TEST(RunExperimentTest, APrioriForwardKinematicsIsCheckedAtEveryPlannedPose) {
   EXPECT_NE(why.find("no forward kinematics solution"), std::string::npos) << why;
 }
 
+// The default render: one pass refined by 12 passes near the outlines; edge passes need that one pass.
+TEST(RunExperimentTest, EdgeSamplesRefineTheOnePassOnly) {
+  RunExperimentOptions o;
+  EXPECT_EQ(o.samples_per_pixel, 1);
+  EXPECT_EQ(o.edge_samples, 12);
+  EXPECT_EQ(o.Validate(), "");
+  o.samples_per_pixel = 12;
+  EXPECT_NE(o.Validate().find("edge samples: expected 1 sample per pixel with them"), std::string::npos) << o.Validate();
+  o.edge_samples = 0;
+  EXPECT_EQ(o.Validate(), "");
+  o.samples_per_pixel = 1;
+  o.edge_samples = 5000;
+  EXPECT_NE(o.Validate().find("edge samples: expected 0..4096, got 5000"), std::string::npos) << o.Validate();
+}
+
 TEST(RunExperimentTest, FailsBeforeRenderingWhenTheAPrioriModelCannotPredictTheLegs) {
   const Scene scene = DefaultScene();
   RunExperimentOptions o;
