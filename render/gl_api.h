@@ -15,6 +15,7 @@ namespace sgcal {
   X(PFNGLGETINTEGERVPROC, GetIntegerv)                                            \
   X(PFNGLGETERRORPROC, GetError)                                                  \
   X(PFNGLVIEWPORTPROC, Viewport)                                                  \
+  X(PFNGLSCISSORPROC, Scissor)                                                    \
   X(PFNGLCLEARPROC, Clear)                                                        \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                              \
   X(PFNGLCLEARDEPTHPROC, ClearDepth)                                              \

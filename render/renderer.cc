@@ -618,6 +618,7 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   const double band = options_.edge_band_px;
   std::vector<std::uint8_t> mask(static_cast<size_t>(W) * static_cast<size_t>(H), 0);  // GL rows: bottom first
   bool any = false;
+  int box[4] = {W, H, -1, -1};  // the band's bounding box (u0, v0, u1, v1): the passes are scissored to it
   for (const CylinderImpostor& c : f.mesh.cylinders) {
     const std::optional<LegImage> image = ProjectLeg(f.k, c.start_camera, c.u_camera, c.radius_m, 0.0, c.length_m);
     if (!image) continue;
@@ -635,6 +636,8 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
           if ((p - a - t * d).squaredNorm() <= band * band) {
             mask[static_cast<size_t>(H - 1 - v) * static_cast<size_t>(W) + static_cast<size_t>(u)] = 255;
             any = true;
+            box[0] = std::min(box[0], u), box[1] = std::min(box[1], v);
+            box[2] = std::max(box[2], u), box[3] = std::max(box[3], v);
           }
         }
     }
@@ -651,7 +654,10 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
     gl.UseProgram(program);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 1);
   }
+  gl.Enable(GL_SCISSOR_TEST);
+  gl.Scissor(box[0], H - 1 - box[3], box[2] - box[0] + 1, box[3] - box[1] + 1);
   const unsigned fbo = AccumulatePasses(f, options_.edge_samples);
+  gl.Disable(GL_SCISSOR_TEST);
   for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
     gl.UseProgram(program);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 0);
