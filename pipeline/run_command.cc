@@ -142,8 +142,8 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));
-  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 1: one pass with exact coverage of the legs' silhouettes, refined near the outlines by --edge-samples; N > 1: N point-sampled passes everywhere, 12: 40-47 s on 2 cores, method ml dX 0.041 mm)")->check(CLI::Range(1, 4096));
-  cmd->add_option_function<int>("--edge-samples", [a](int n) { a->edge_samples = n, a->edge_samples_given = true; }, "Point-sampled passes shaded only within 6 px of the legs' outlines, after the one pass (default 12 with --samples 1, 0 with --samples N > 1: 32-34 s, dX 0.044 mm; 0: the one pass alone, 11-12 s, dX 0.027-0.081 mm over 4 seeds)")->check(CLI::Range(0, 4096));
+  cmd->add_option("--samples", a->samples, "Samples per pixel for the renderer (default 1: one pass with exact coverage of the legs' silhouettes, refined near the outlines by --edge-samples; N > 1: N point-sampled passes everywhere, 12: 45 s on 2 cores, method ml dX 0.041 mm)")->check(CLI::Range(1, 4096));
+  cmd->add_option_function<int>("--edge-samples", [a](int n) { a->edge_samples = n, a->edge_samples_given = true; }, "Point-sampled passes shaded only within 6 px of the legs' outlines, after the one pass (default 12 with --samples 1, 0 with --samples N > 1: 31 s on 2 cores, dX 0.044 mm; 0: the one pass alone, 12-13 s, dX 0.081 mm, the same mean over seeds 1-9; docs/render.md)")->check(CLI::Range(0, 4096));
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
       ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")
