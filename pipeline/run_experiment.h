@@ -40,7 +40,7 @@ struct RunExperimentOptions {
   int shots = 3;
   // The renderer's one pass with exact coverage, then edge_samples point-sampled passes within 6 px of the
   // legs' outlines (RenderOptions::edge_samples): the accuracy of 12 passes everywhere (method ml dX
-  // 0.044 vs 0.041 mm) in 28 s of rendering instead of 39 s. samples_per_pixel > 1 needs edge_samples = 0.
+  // 0.044 vs 0.041 mm) in 25 s of rendering instead of 39 s. samples_per_pixel > 1 needs edge_samples = 0.
   int samples_per_pixel = 1;
   int edge_samples = 12;
   int threads = 2;

@@ -163,7 +163,7 @@ struct Renderer::Gl {
   GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
   int width = 0, height = 0;
   GLuint pass_color = 0, pass_depth = 0, pass_fbo = 0, accum_color = 0, accum_fbo = 0, info_color = 0, info_fbo = 0;
-  GLuint band = 0;  // R8: 1 where the edge passes shade (edge_samples)
+  GLuint band = 0;  // R8: 255 in the edge band (edge_samples)
   GLuint ms_color = 0, ms_depth = 0, ms_fbo = 0;  // MSAA pass target, resolved into pass_color
   GLuint shadow_depth[kMaxLights] = {}, shadow_fbo[kMaxLights] = {};
 };
@@ -180,16 +180,10 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
     gl_->cylinder[m] =
         Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
   }
-  for (int m = 0; m < 3; ++m)  // the edge band's mask on its own unit (a sampler2D must not share the shadows')
-    for (const GLuint program : {gl_->mesh[m], gl_->cylinder[m]}) {
-      gl.UseProgram(program);
-      gl.Uniform1i(gl.GetUniformLocation(program, "u_band_mask"), kMaxLights + 1);
-      gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 0);
-    }
   gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
   gl_->accumulate = Link(gl, shaders::kFullscreenVertex, {shaders::kAccumulateFragment});
   gl_->band_depth = Link(gl, shaders::kFullscreenVertex, {shaders::kBandDepthFragment});
-  gl.UseProgram(gl_->band_depth);
+  gl.UseProgram(gl_->band_depth);  // the edge band's mask on its own unit (a sampler2D must not share the shadows')
   gl.Uniform1i(gl.GetUniformLocation(gl_->band_depth, "u_band_mask"), kMaxLights + 1);
   gl.GenVertexArrays(1, &gl_->empty_vao);
   for (auto [vao, vbo] : {std::pair{&gl_->vao, &gl_->vbo}, std::pair{&gl_->shadow_vao, &gl_->shadow_vbo}}) {
@@ -609,8 +603,11 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
 }
 
 // Supersampling near the outlines (edge_samples): the band of pixels whose centre lies within edge_band_px
-// of a cylinder's outline segment, drawn again in edge_samples point-sampled passes (every other fragment
-// discarded before it is shaded), their mean replacing the one pass's value there.
+// of a cylinder's outline segment, drawn again in edge_samples point-sampled passes, their mean replacing
+// the one pass's value there. The passes are scissored to the band's bounding box, and depth 0 outside the
+// band rejects the meshes' fragments there before they are shaded (llvmpipe's early depth test; a discard
+// in the shader would not spare the shading). The cylinders' fragments, whose shader writes its depth, are
+// tested after it: they are still shaded over the whole box.
 void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
@@ -650,18 +647,10 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   f.analytic = false;
   f.band = true;
   SetSharedUniforms(f);
-  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
-    gl.UseProgram(program);
-    gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 1);
-  }
   gl.Enable(GL_SCISSOR_TEST);
   gl.Scissor(box[0], H - 1 - box[3], box[2] - box[0] + 1, box[3] - box[1] + 1);
   const unsigned fbo = AccumulatePasses(f, options_.edge_samples);
   gl.Disable(GL_SCISSOR_TEST);
-  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
-    gl.UseProgram(program);
-    gl.Uniform1i(gl.GetUniformLocation(program, "u_band"), 0);
-  }
   f.analytic = true;
   f.band = false;
   const size_t row = static_cast<size_t>(W), pixels = row * static_cast<size_t>(H);

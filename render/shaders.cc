@@ -47,9 +47,6 @@ uniform mat4 u_light_vp[4];        // base frame -> light clip
 uniform sampler2DShadow u_shadow[4];
 uniform vec3 u_env_radiance;
 uniform mat3 u_R_base_camera;
-uniform int u_band;                // 1: shade only where u_band_mask is set (supersampling near the outlines)
-uniform sampler2D u_band_mask;
-bool OutsideBand() { return u_band != 0 && texelFetch(u_band_mask, ivec2(gl_FragCoord.xy), 0).r < 0.5; }
 layout(location = 0) out vec4 o_out;
 
 const float PI = 3.14159265358979;
@@ -294,7 +291,6 @@ float ShadePoint(vec3 P, vec3 n, float s) {
 }
 
 void main() {
-  if (OutsideBand()) discard;
   vec2 window = floor(gl_FragCoord.xy) + gl_SamplePosition;
   vec2 p = vec2(window.x - 0.5, u_image_height - window.y - 0.5);
   vec3 n;

@@ -12,7 +12,7 @@ extern const char* const kCylinderFragment;  // an analytic cylinder ray-cast in
 extern const char* const kShadowVertex;     // base-frame mesh -> light clip
 extern const char* const kEmptyFragment;    // depth only
 extern const char* const kFullscreenVertex; // one triangle covering the viewport
-extern const char* const kAccumulateFragment;
-extern const char* const kBandDepthFragment;  // depth 0 outside the edge band (early depth rejection there)  // adds a pass texture, weighted
+extern const char* const kAccumulateFragment;  // adds a pass texture, weighted
+extern const char* const kBandDepthFragment;   // depth 0 outside the edge band (early depth rejection there)
 
 }  // namespace sgcal::shaders
