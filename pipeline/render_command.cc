@@ -23,6 +23,7 @@ struct RenderArgs {
   std::string backend = "osmesa";
   int shots = 1;
   int samples = 1;
+  int edge_samples = 0;
   int msaa = 1;
   std::string format = "png";
   bool exr = false, depth = false, masks = false;
@@ -39,6 +40,7 @@ void RunRender(const RenderArgs& a) {
   o.render.backend = ParseGlBackend(a.backend);
   o.render.samples_per_pixel = a.samples;
   o.render.msaa_samples = a.msaa;
+  o.render.edge_samples = a.edge_samples;
   o.render.depth = a.depth;
   o.render.masks = a.masks;
   o.shots = a.shots;
@@ -84,6 +86,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--shots", a->shots, "Images per pose and placement, each with its own noise (default 1)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--samples", a->samples, "Samples per pixel (default 1: one pass with exact coverage of the legs' silhouettes; N > 1: N point-sampled supersampling passes)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--edge-samples", a->edge_samples, "With --samples 1: this many point-sampled passes more, shaded only within 6 px of the legs' outlines, whose mean replaces the one pass there (default 0; sgcal run renders with 12; docs/render.md)")->check(CLI::Range(0, 4096));
   cmd->add_option("--msaa", a->msaa,
                   "MSAA samples per pass with --samples N > 1: 1 (default, stratified point samples) or 4 (faster, coarser edges)")
       ->check(CLI::IsMember({1, 4}));
