@@ -82,10 +82,10 @@ std::string RunExperimentOptions::Validate() const {
   if (shots < 1 || shots > 100) return fmt::format("shots: expected 1..100, got {}", shots);
   if (samples_per_pixel < 1 || samples_per_pixel > 4096)
     return fmt::format("samples per pixel: expected 1..4096, got {}", samples_per_pixel);
-  if (edge_samples < 0 || edge_samples > 4096) return fmt::format("edge samples: expected 0..4096, got {}", edge_samples);
-  if (edge_samples > 0 && samples_per_pixel != 1)
-    return fmt::format("edge samples: expected 1 sample per pixel with them (the one pass they refine), got {}",
-                       samples_per_pixel);
+  RenderOptions render;  // the renderer's own rules for the edge passes
+  render.samples_per_pixel = samples_per_pixel;
+  render.edge_samples = edge_samples;
+  if (std::string e = render.Validate(); !e.empty()) return "render: " + e;
   if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
   if (accuracy_poses < 1 || accuracy_poses > 100000)
     return fmt::format("accuracy poses: expected 1..100000, got {}", accuracy_poses);

@@ -332,8 +332,6 @@ void Renderer::PrepareTargets(int W, int H) {
     g.accum_color = MakeTexture(gl, GL_R32F, GL_RED, GL_FLOAT, W, H);
     g.accum_fbo = MakeFramebuffer(gl, g.accum_color, 0);
     g.band = MakeTexture(gl, GL_R8, GL_RED, GL_UNSIGNED_BYTE, W, H);
-    gl.ActiveTexture(GL_TEXTURE0 + kMaxLights + 1);
-    gl.BindTexture(GL_TEXTURE_2D, g.band);
     g.width = W;
     g.height = H;
   }
@@ -648,20 +646,27 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   f.band = true;
   SetSharedUniforms(f);
   gl.Enable(GL_SCISSOR_TEST);
-  gl.Scissor(box[0], H - 1 - box[3], box[2] - box[0] + 1, box[3] - box[1] + 1);
+  gl.Scissor(box[0], H - 1 - box[3], box[2] - box[0] + 1, box[3] - box[1] + 1);  // GL rows count from the bottom
   const unsigned fbo = AccumulatePasses(f, options_.edge_samples);
   gl.Disable(GL_SCISSOR_TEST);
   f.analytic = true;
   f.band = false;
-  const size_t row = static_cast<size_t>(W), pixels = row * static_cast<size_t>(H);
-  const std::unique_ptr<float[]> buffer(new float[pixels]);
+  // Only the scissored box was drawn: read it alone, and put its band pixels into the image.
+  const int bw = box[2] - box[0] + 1, bh = box[3] - box[1] + 1, gl_row0 = H - 1 - box[3];
+  std::vector<float> buffer(static_cast<size_t>(bw) * static_cast<size_t>(bh));
   gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(0, 0, W, H, GL_RED, GL_FLOAT, buffer.get());
-  for (size_t r = 0; r < static_cast<size_t>(H); ++r)
-    for (size_t c = 0; c < row; ++c)
-      if (mask[r * row + c]) out->value[(static_cast<size_t>(H) - 1 - r) * row + c] = buffer[r * row + c];
+  gl.ReadPixels(box[0], gl_row0, bw, bh, GL_RED, GL_FLOAT, buffer.data());
+  const size_t row = static_cast<size_t>(W);
+  for (int r = 0; r < bh; ++r) {  // GL row gl_row0 + r is the image's row H - 1 - (gl_row0 + r)
+    const size_t gl_r = static_cast<size_t>(gl_row0 + r), v = static_cast<size_t>(H - 1 - (gl_row0 + r));
+    for (int c = 0; c < bw; ++c) {
+      const size_t u = static_cast<size_t>(box[0] + c);
+      const size_t b = static_cast<size_t>(r) * static_cast<size_t>(bw) + static_cast<size_t>(c);
+      if (mask[gl_r * row + u]) out->value[v * row + u] = buffer[b];
+    }
+  }
 }
 
 // The accumulated image, and depth and masks when asked for, rows flipped so that v points down.

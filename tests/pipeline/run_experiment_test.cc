@@ -34,12 +34,12 @@ TEST(RunExperimentTest, EdgeSamplesRefineTheOnePassOnly) {
   EXPECT_EQ(o.edge_samples, 12);
   EXPECT_EQ(o.Validate(), "");
   o.samples_per_pixel = 12;
-  EXPECT_NE(o.Validate().find("edge samples: expected 1 sample per pixel with them"), std::string::npos) << o.Validate();
+  EXPECT_NE(o.Validate().find("render: edge_samples: expected samples_per_pixel = 1"), std::string::npos) << o.Validate();
   o.edge_samples = 0;
   EXPECT_EQ(o.Validate(), "");
   o.samples_per_pixel = 1;
   o.edge_samples = 5000;
-  EXPECT_NE(o.Validate().find("edge samples: expected 0..4096, got 5000"), std::string::npos) << o.Validate();
+  EXPECT_NE(o.Validate().find("render: edge_samples: expected 0..4096, got 5000"), std::string::npos) << o.Validate();
 }
 
 TEST(RunExperimentTest, FailsBeforeRenderingWhenTheAPrioriModelCannotPredictTheLegs) {

@@ -5,7 +5,6 @@
 // edge_samples renders it. The band is recomputed here from the cylinders'
 // outlines (scenes/leg_projection.h), independently of the renderer's mask.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -54,7 +53,6 @@ std::vector<std::uint8_t> Band(const Scene& scene, const Camera& cam, const Iso3
 TEST(EdgeBandTest, IsTheOnePassAwayFromTheOutlinesAndTheSupersampledImageNearThem) {
   const int N = 4;
   size_t band_pixels = 0, band_exact = 0, differs_from_one_pass = 0, outside_pixels = 0;
-  double worst = 0.0;
   for (const Shading shading : {Shading::kPhotoreal, Shading::kFlat}) {
     Renderer edge(Options(shading, 1, N)), one(Options(shading, 1, 0)), full(Options(shading, N, 0));
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -76,7 +74,6 @@ TEST(EdgeBandTest, IsTheOnePassAwayFromTheOutlinesAndTheSupersampledImageNearThe
           ++band_pixels;
           band_exact += e.value[i] == f.value[i];
           differs_from_one_pass += e.value[i] != o.value[i];
-          worst = std::max(worst, static_cast<double>(std::abs(e.value[i] - f.value[i])));
         } else {
           ++outside_pixels;
           outside_differ += e.value[i] != o.value[i];
@@ -85,14 +82,13 @@ TEST(EdgeBandTest, IsTheOnePassAwayFromTheOutlinesAndTheSupersampledImageNearThe
       EXPECT_EQ(outside_differ, 0u) << ToString(shading) << ", seed " << seed;
     }
   }
-  std::printf("[ figures  ] edge band: %zu pixels, %zu (%.4f %%) the %d-pass value bit for bit, worst |difference| "
-              "%.3g; %zu differ from the one pass; %zu pixels outside, all the one pass's\n",
+  std::printf("[ figures  ] edge band: %zu pixels, %zu (%.4f %%) the %d-pass value bit for bit; %zu differ from the "
+              "one pass; %zu pixels outside\n",
               band_pixels, band_exact, 100.0 * static_cast<double>(band_exact) / static_cast<double>(band_pixels), N,
-              worst, differs_from_one_pass, outside_pixels);
+              differs_from_one_pass, outside_pixels);
   EXPECT_GT(band_pixels, 6u * 2000u);                  // the outlines are in every image
   EXPECT_GT(differs_from_one_pass, band_pixels / 4);   // the band passes did change the image there
   EXPECT_EQ(band_exact, band_pixels);  // the supersampled image, bit for bit
-  EXPECT_EQ(worst, 0.0);
 }
 
 TEST(EdgeBandTest, OptionsSayWhatIsWrong) {
