@@ -16,6 +16,7 @@ namespace sgcal {
   X(PFNGLGETERRORPROC, GetError)                                                  \
   X(PFNGLVIEWPORTPROC, Viewport)                                                  \
   X(PFNGLSCISSORPROC, Scissor)                                                    \
+  X(PFNGLCOLORMASKPROC, ColorMask)                                                \
   X(PFNGLCLEARPROC, Clear)                                                        \
   X(PFNGLCLEARCOLORPROC, ClearColor)                                              \
   X(PFNGLCLEARDEPTHPROC, ClearDepth)                                              \

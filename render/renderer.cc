@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include "render/shaders.h"
 #include "scenes/leg_projection.h"
@@ -18,6 +19,20 @@ namespace {
 
 constexpr double kNear = 0.02, kFar = 20.0;  // the shadow maps'; a frame's far plane reaches its whole scene
 constexpr int kMaxLights = 4;
+constexpr int kBandTile = 4;  // px: the edge band's passes draw the cylinders over the band's tiles of this size
+
+// Two triangles over the pixels [x0, x1) x [y0, y1) (window coordinates, kTileVertex's a_p_camera.xy).
+void AppendQuad(int x0, int y0, int x1, int y1, std::int32_t material, std::int32_t leg, std::vector<MeshVertex>* out) {
+  MeshVertex v{};
+  v.material = material;
+  v.leg = leg;
+  for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{x1, y0}, std::pair{x1, y1}, std::pair{x0, y0}, std::pair{x1, y1},
+                             std::pair{x0, y1}}) {
+    v.p_camera[0] = static_cast<float>(x);
+    v.p_camera[1] = static_cast<float>(y);
+    out->push_back(v);
+  }
+}
 
 double RadicalInverse2(std::uint32_t i) {
   i = (i << 16) | (i >> 16);
@@ -159,7 +174,9 @@ std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int m) {
 }
 
 struct Renderer::Gl {
-  GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0, band_depth = 0;  // [mode]: flat, photoreal, info
+  GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
+  GLuint band_depth = 0, band_accumulate = 0;  // over the edge band's tiles (kTileVertex)
+  GLuint cylinder_tiles[2] = {};  // [mode]: the cylinders' shader over the edge band's tiles (kTileVertex)
   GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
   int width = 0, height = 0;
   GLuint pass_color = 0, pass_depth = 0, pass_fbo = 0, accum_color = 0, accum_fbo = 0, info_color = 0, info_fbo = 0;
@@ -179,10 +196,14 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
     gl_->mesh[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kMeshFragment});
     gl_->cylinder[m] =
         Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
+    if (m < 2)
+      gl_->cylinder_tiles[m] =
+          Link(gl, shaders::kTileVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
   }
   gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
   gl_->accumulate = Link(gl, shaders::kFullscreenVertex, {shaders::kAccumulateFragment});
-  gl_->band_depth = Link(gl, shaders::kFullscreenVertex, {shaders::kBandDepthFragment});
+  gl_->band_depth = Link(gl, shaders::kTileVertex, {shaders::kBandDepthFragment});
+  gl_->band_accumulate = Link(gl, shaders::kTileVertex, {shaders::kAccumulateFragment});
   gl.UseProgram(gl_->band_depth);  // the edge band's mask on its own unit (a sampler2D must not share the shadows')
   gl.Uniform1i(gl.GetUniformLocation(gl_->band_depth, "u_band_mask"), kMaxLights + 1);
   gl.GenVertexArrays(1, &gl_->empty_vao);
@@ -231,6 +252,11 @@ struct Renderer::Frame {
   int mode = 0;                              // shading program: 0 flat, 1 photoreal (2: depth and masks)
   bool analytic = false;                     // one pass, exact coverage of the cylinders' silhouettes
   bool band = false;                         // the edge band's passes (edge_samples)
+  // In the band's passes: the meshed triangles that touch the band's tiles, and per cylinder the tile
+  // quads that its box's image touches (first vertex, count), all after mesh.vertices in the buffer.
+  int band_mesh_first = 0, band_mesh_count = 0;
+  int band_tiles_first = 0, band_tiles_count = 0;  // quads over all the band's tiles
+  std::vector<std::pair<int, int>> band_cylinders;
   std::vector<size_t> far_to_near;           // the cylinders in drawing order
   std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
   Eigen::Matrix4f light_vp[kMaxLights];      // their shadow-map view-projections
@@ -410,7 +436,7 @@ void Renderer::SetSharedUniforms(const Frame& f) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const Eigen::Matrix3f R_base_camera = f.camera.T_base_camera.linear().cast<float>();
-    for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.mesh[2], g.cylinder[2]}) {
+  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_tiles[f.mode], g.mesh[2], g.cylinder[2]}) {
     gl.UseProgram(program);
     gl.Uniform1fv(gl.GetUniformLocation(program, "u_flat_value"), kNumMaterialSlots, kFlatValues);
     float base_color[3 * kNumMaterialSlots], metallic[kNumMaterialSlots], roughness[kNumMaterialSlots];
@@ -464,7 +490,10 @@ void Renderer::SetSharedUniforms(const Frame& f) {
   }
 }
 
-// One pass with principal point (cx, cy): the meshed parts, then each analytic cylinder.
+// One pass with principal point (cx, cy): the meshed parts and each analytic cylinder. With exact coverage
+// the cylinders blend over the meshes, so these come first; in point-sampled passes (depth-tested, nothing
+// blended: the same image in either order, but for exact depth ties) the cylinders come first, so that the
+// meshes' fragments behind them fail the early depth test and are not shaded.
 void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
@@ -473,12 +502,20 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   gl.DepthFunc(GL_LESS);
   gl.Disable(GL_BLEND);
   gl.BindVertexArray(g.vao);
-  gl.UseProgram(g.mesh[m]);
-  SetMatrix(gl, g.mesh[m], "u_projection", P);
-  gl.DrawArrays(GL_TRIANGLES, 0, f.mesh.mesh_vertex_count);
-  const GLuint cyl = g.cylinder[m];
+  const auto draw_meshes = [&] {
+    gl.UseProgram(g.mesh[m]);
+    SetMatrix(gl, g.mesh[m], "u_projection", P);
+    if (f.band)
+      gl.DrawArrays(GL_TRIANGLES, f.band_mesh_first, f.band_mesh_count);
+    else
+      gl.DrawArrays(GL_TRIANGLES, 0, f.mesh.mesh_vertex_count);
+  };
+  const bool meshes_first = f.analytic || m == 2;  // (the depth and masks pass: as it always was)
+  if (meshes_first) draw_meshes();
+  const GLuint cyl = f.band ? g.cylinder_tiles[m] : g.cylinder[m];
   gl.UseProgram(cyl);
   SetMatrix(gl, cyl, "u_projection", P);
+  if (f.band) gl.Uniform2f(gl.GetUniformLocation(cyl, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
   gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(f.k.fx), static_cast<float>(f.k.fy),
                static_cast<float>(cx), static_cast<float>(cy));
   // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
@@ -487,6 +524,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   for (const size_t index : f.far_to_near) {
     const CylinderImpostor& c = f.mesh.cylinders[index];
+    if (f.band && f.band_cylinders[index].second == 0) continue;  // its box's image touches no band tile
     // Exact coverage needs the silhouette lines: the truth's (scenes/leg_projection.h), with line 2
     // negated so that both are positive inside. Without them (the camera inside the cylinder, or an
     // end behind it) the cylinder is point-sampled.
@@ -514,6 +552,11 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
     // Culling GL_BACK keeps the far faces alone, the ones whose inner side faces the camera (the box is
     // wound that way): the same image at about 3/4 of the photoreal frame's time, and from a camera
     // inside the box (or near enough that the near plane cuts its near faces) every face still drawn.
+    if (f.band) {  // the band's tile quads: each pixel once
+      gl.Disable(GL_CULL_FACE);
+      gl.DrawArrays(GL_TRIANGLES, f.band_cylinders[index].first, f.band_cylinders[index].second);
+      continue;
+    }
     if (options_.exact_shortcuts) {
       gl.Enable(GL_CULL_FACE);
       gl.CullFace(GL_BACK);
@@ -525,6 +568,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   gl.Disable(GL_CULL_FACE);
   gl.Disable(GL_BLEND);
   gl.Disable(GL_SAMPLE_SHADING);
+  if (!meshes_first) draw_meshes();
 }
 
 // The supersampling (or MSAA) passes, each added into the accumulation buffer with weight 1 / passes.
@@ -548,18 +592,24 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa ? g.ms_fbo : g.pass_fbo);
     gl.Viewport(0, 0, f.W, f.H);
     gl.ClearColor(f.background, f.background, f.background, 1.0f);
-    gl.ClearDepth(1.0);
+    // The edge band's passes: depth 0 but in the band (1 there, written over the band's tiles), so that the
+    // meshes' fragments outside it fail the depth test before they are shaded.
+    gl.ClearDepth(f.band ? 0.0 : 1.0);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (f.band) {  // depth 0 outside the band: the meshes' fragments there fail the depth test before shading
+    gl.ClearDepth(1.0);  // what every other clear (the shadow maps', the next frame's) expects
+    if (f.band) {
       gl.Enable(GL_DEPTH_TEST);
       gl.DepthFunc(GL_ALWAYS);
       gl.UseProgram(g.band_depth);
-      gl.BindVertexArray(g.empty_vao);
-      gl.DrawArrays(GL_TRIANGLES, 0, 3);
+      gl.Uniform2f(gl.GetUniformLocation(g.band_depth, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
+      gl.BindVertexArray(g.vao);
+      gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // depth alone: the band keeps the background
+      gl.DrawArrays(GL_TRIANGLES, f.band_tiles_first, f.band_tiles_count);
+      gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }
     if (!f.flat && !f.analytic) {
       // Supersampling: this pass's point on each area light (stratified like the pixel samples).
-      for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode]}) {
+      for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_tiles[f.mode]}) {
         gl.UseProgram(program);
         for (size_t i = 0; i < f.lights.size(); ++i) {
           Vec3 p = f.lights[i]->position_in_base;
@@ -588,16 +638,144 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
     gl.Disable(GL_DEPTH_TEST);
     gl.Enable(GL_BLEND);
     gl.BlendFunc(GL_ONE, GL_ONE);
-    gl.UseProgram(g.accumulate);
+    const GLuint accumulate = f.band ? g.band_accumulate : g.accumulate;  // the band's: over its tiles alone
+    gl.UseProgram(accumulate);
     gl.ActiveTexture(GL_TEXTURE0 + kMaxLights);
     gl.BindTexture(GL_TEXTURE_2D, g.pass_color);
-    gl.Uniform1i(gl.GetUniformLocation(g.accumulate, "u_pass"), kMaxLights);
-    gl.Uniform1f(gl.GetUniformLocation(g.accumulate, "u_weight"), weight);
-    gl.BindVertexArray(g.empty_vao);
-    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    gl.Uniform1i(gl.GetUniformLocation(accumulate, "u_pass"), kMaxLights);
+    gl.Uniform1f(gl.GetUniformLocation(accumulate, "u_weight"), weight);
+    if (f.band) {
+      gl.Uniform2f(gl.GetUniformLocation(accumulate, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
+      gl.BindVertexArray(g.vao);
+      gl.DrawArrays(GL_TRIANGLES, f.band_tiles_first, f.band_tiles_count);
+    } else {
+      gl.BindVertexArray(g.empty_vao);
+      gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    }
   }
   gl.Disable(GL_BLEND);
   return single ? g.pass_fbo : g.accum_fbo;
+}
+
+// What the edge band's passes draw, appended to the frame's vertex buffer. A pixel's value depends only on
+// the fragments drawn at it, and only band pixels are kept, so geometry that reaches no band tile can go:
+// - the meshed triangles whose image's bounding box (grown by 1 px, the passes' sub-pixel shifts) touches
+//   no band tile are left out (the others keep their order), sparing their vertex work in every pass;
+// - each cylinder is drawn over the band tiles that its box's image (convex hull, grown by 1 px) touches,
+//   as window-space quads, instead of over its box: its shader casts the pixel's ray from gl_FragCoord, so
+//   it gives the same fragments, and the box's pixels away from the band are not shaded. A cylinder with
+//   a box corner at or behind the near plane (no bounded image) is drawn over every band tile.
+void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, int TW, int TH) {
+  const GlFunctions& gl = context_->gl();
+  Gl& g = *gl_;
+  const int W = f.W, H = f.H;
+  // Summed-area table of the tiles: any band tile in a window-space rectangle in O(1).
+  std::vector<int> sat(static_cast<size_t>(TW + 1) * static_cast<size_t>(TH + 1), 0);
+  const auto at = [TW](int tx, int ty) { return static_cast<size_t>(ty) * static_cast<size_t>(TW + 1) + static_cast<size_t>(tx); };
+  for (int ty = 0; ty < TH; ++ty)
+    for (int tx = 0; tx < TW; ++tx)
+      sat[at(tx + 1, ty + 1)] = tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)] +
+                                sat[at(tx, ty + 1)] + sat[at(tx + 1, ty)] - sat[at(tx, ty)];
+  const auto any_tile = [&](double x0, double y0, double x1, double y1) {  // window coordinates (px)
+    const int tx0 = std::clamp(static_cast<int>(std::floor(x0 / kBandTile)), 0, TW - 1);
+    const int tx1 = std::clamp(static_cast<int>(std::floor(x1 / kBandTile)), 0, TW - 1);
+    const int ty0 = std::clamp(static_cast<int>(std::floor(y0 / kBandTile)), 0, TH - 1);
+    const int ty1 = std::clamp(static_cast<int>(std::floor(y1 / kBandTile)), 0, TH - 1);
+    if (x1 < 0.0 || y1 < 0.0 || x0 > W || y0 > H) return false;
+    return sat[at(tx1 + 1, ty1 + 1)] - sat[at(tx0, ty1 + 1)] - sat[at(tx1 + 1, ty0)] + sat[at(tx0, ty0)] > 0;
+  };
+  // A camera-frame point's window position: u = fx x / z + cx is the image column (centres at integers),
+  // the window's x is u + 1/2 and its y (rows from the bottom) H - v - 1/2.
+  const auto window = [&f, H](const float* p, Vec2* w) {
+    if (!(static_cast<double>(p[2]) > kNear)) return false;
+    const double z = p[2], u = f.k.fx * static_cast<double>(p[0]) / z + f.k.cx, v = f.k.fy * static_cast<double>(p[1]) / z + f.k.cy;
+    *w = Vec2(u + 0.5, H - v - 0.5);
+    return true;
+  };
+  std::vector<MeshVertex> vertices = f.mesh.vertices;
+  f.band_mesh_first = static_cast<int>(vertices.size());
+  for (int t = 0; t + 2 < f.mesh.mesh_vertex_count; t += 3) {
+    Vec2 w[3];
+    bool keep = false, bounded = true;
+    for (int i = 0; i < 3; ++i) bounded = bounded && window(f.mesh.vertices[static_cast<size_t>(t + i)].p_camera, &w[i]);
+    if (!bounded) {
+      keep = true;
+    } else {
+      const Vec2 lo = w[0].cwiseMin(w[1]).cwiseMin(w[2]), hi = w[0].cwiseMax(w[1]).cwiseMax(w[2]);
+      keep = any_tile(lo.x() - 1.0, lo.y() - 1.0, hi.x() + 1.0, hi.y() + 1.0);
+    }
+    if (keep)
+      for (int i = 0; i < 3; ++i) vertices.push_back(f.mesh.vertices[static_cast<size_t>(t + i)]);
+  }
+  f.band_mesh_count = static_cast<int>(vertices.size()) - f.band_mesh_first;
+  f.band_tiles_first = static_cast<int>(vertices.size());
+  for (int ty = 0; ty < TH; ++ty)
+    for (int tx = 0, span = -1; tx <= TW; ++tx) {  // runs of band tiles in each row, one quad each
+      const bool band = tx < TW && tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)];
+      if (band && span < 0) span = tx;
+      if (!band && span >= 0) {
+        AppendQuad(span * kBandTile, ty * kBandTile, std::min(W, tx * kBandTile), std::min(H, (ty + 1) * kBandTile), 0, 0,
+                   &vertices);
+        span = -1;
+      }
+    }
+  f.band_tiles_count = static_cast<int>(vertices.size()) - f.band_tiles_first;
+  f.band_cylinders.assign(f.mesh.cylinders.size(), {0, 0});
+  for (size_t ci = 0; ci < f.mesh.cylinders.size(); ++ci) {
+    const CylinderImpostor& c = f.mesh.cylinders[ci];
+    // The cylinder's image is the convex hull of its two end circles' images: sampled at kRim points each,
+    // the hull of the samples lies inside it by at most the sagitta r_px (1 - cos(pi / kRim)).
+    constexpr int kRim = 32;
+    std::vector<cv::Point2f> corners, hull;
+    bool bounded = true;
+    Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+    const Vec3 e1 = c.u_camera.unitOrthogonal(), e2 = c.u_camera.cross(e1);
+    double z_min = 1e300;
+    for (int i = 0; i < 2 * kRim && bounded; ++i) {
+      const double a = 2.0 * M_PI * (i % kRim) / kRim;
+      const Vec3 p = c.start_camera + (i < kRim ? 0.0 : c.length_m) * c.u_camera +
+                     c.radius_m * (std::cos(a) * e1 + std::sin(a) * e2);
+      const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+      Vec2 w;
+      bounded = window(pf, &w);
+      z_min = std::min(z_min, p.z());
+      lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
+      corners.emplace_back(static_cast<float>(w.x()), static_cast<float>(w.y()));
+    }
+    const double sagitta_px = bounded ? c.radius_m * std::max(f.k.fx, f.k.fy) / z_min * (1.0 - std::cos(M_PI / kRim)) : 0.0;
+    const double reach = std::sqrt(0.5) * kBandTile + 1.5 + sagitta_px;  // a tile's half diagonal, shifts, rounding
+    int tx0 = 0, tx1 = TW - 1, ty0 = 0, ty1 = TH - 1;
+    if (bounded) {
+      cv::convexHull(corners, hull);
+      const auto tile_of = [](double x, int n) { return std::clamp(static_cast<int>(std::floor(x / kBandTile)), 0, n - 1); };
+      const double m = 1.5 + sagitta_px;
+      tx0 = tile_of(lo.x() - m, TW), ty0 = tile_of(lo.y() - m, TH);
+      tx1 = tile_of(hi.x() + m, TW), ty1 = tile_of(hi.y() + m, TH);
+      if (hi.x() + m < 0.0 || hi.y() + m < 0.0 || lo.x() - m > W || lo.y() - m > H) tx1 = tx0 - 1;  // off screen
+    }
+    const int first = static_cast<int>(vertices.size());
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      int span = -1;  // first tile of the current run of drawn tiles in this row
+      for (int tx = tx0; tx <= tx1 + 1; ++tx) {
+        bool draw = false;
+        if (tx <= tx1 && tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)]) {
+          const cv::Point2f centre((tx + 0.5f) * kBandTile, (ty + 0.5f) * kBandTile);
+          draw = !bounded || cv::pointPolygonTest(hull, centre, true) >= -reach;
+        }
+        if (draw && span < 0) span = tx;
+        if (!draw && span >= 0) {
+          AppendQuad(span * kBandTile, ty * kBandTile, std::min(W, tx * kBandTile), std::min(H, (ty + 1) * kBandTile),
+                     c.material, c.leg, &vertices);
+          span = -1;
+        }
+      }
+    }
+    f.band_cylinders[ci] = {first, static_cast<int>(vertices.size()) - first};
+  }
+  gl.BindVertexArray(g.vao);
+  gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(MeshVertex)), vertices.data(),
+                GL_STREAM_DRAW);
 }
 
 // Supersampling near the outlines (edge_samples): the band of pixels whose centre lies within edge_band_px
@@ -614,6 +792,9 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   std::vector<std::uint8_t> mask(static_cast<size_t>(W) * static_cast<size_t>(H), 0);  // GL rows: bottom first
   bool any = false;
   int box[4] = {W, H, -1, -1};  // the band's bounding box (u0, v0, u1, v1): the passes are scissored to it
+  // Tiles of kBandTile^2 px (GL rows) holding a band pixel: what the band's passes draw the cylinders over.
+  const int TW = (W + kBandTile - 1) / kBandTile, TH = (H + kBandTile - 1) / kBandTile;
+  std::vector<std::uint8_t> tiles(static_cast<size_t>(TW) * static_cast<size_t>(TH), 0);
   for (const CylinderImpostor& c : f.mesh.cylinders) {
     const std::optional<LegImage> image = ProjectLeg(f.k, c.start_camera, c.u_camera, c.radius_m, 0.0, c.length_m);
     if (!image) continue;
@@ -630,6 +811,7 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
           const double t = std::clamp((p - a).dot(d) / d2, 0.0, 1.0);
           if ((p - a - t * d).squaredNorm() <= band * band) {
             mask[static_cast<size_t>(H - 1 - v) * static_cast<size_t>(W) + static_cast<size_t>(u)] = 255;
+            tiles[static_cast<size_t>((H - 1 - v) / kBandTile) * static_cast<size_t>(TW) + static_cast<size_t>(u / kBandTile)] = 1;
             any = true;
             box[0] = std::min(box[0], u), box[1] = std::min(box[1], v);
             box[2] = std::max(box[2], u), box[3] = std::max(box[3], v);
@@ -638,6 +820,7 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
     }
   }
   if (!any) return;
+  BandGeometry(f, tiles, TW, TH);
   gl.ActiveTexture(GL_TEXTURE0 + kMaxLights + 1);
   gl.BindTexture(GL_TEXTURE_2D, g.band);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);

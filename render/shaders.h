@@ -11,8 +11,9 @@ extern const char* const kMeshFragment;      // triangles with interpolated attr
 extern const char* const kCylinderFragment;  // an analytic cylinder ray-cast inside its bounding box
 extern const char* const kShadowVertex;     // base-frame mesh -> light clip
 extern const char* const kEmptyFragment;    // depth only
+extern const char* const kTileVertex;       // edge band: window-space quads over the band's tiles
 extern const char* const kFullscreenVertex; // one triangle covering the viewport
 extern const char* const kAccumulateFragment;  // adds a pass texture, weighted
-extern const char* const kBandDepthFragment;   // depth 0 outside the edge band (early depth rejection there)
+extern const char* const kBandDepthFragment;   // depth 1 in the edge band, over a depth of 0 (early depth rejection outside it)
 
 }  // namespace sgcal::shaders

@@ -49,18 +49,31 @@ std::vector<std::uint8_t> Band(const Scene& scene, const Camera& cam, const Iso3
   return in;
 }
 
-// Seeded platforms and cameras (the default scene and two random ones), photoreal and flat.
+// The default scene seen from inside leg 1's bounding box, near its body and looking along it: the body
+// starts behind the camera, so the band passes draw it over every band tile (no bounded image).
+Camera InsideLegBox(const Scene& scene, const Iso3& pose) {
+  const Vec3 A = scene.platform.A_in_base(0), B = pose * scene.platform.B_in_effector(0);
+  const Vec3 u = (B - A).normalized(), side = u.unitOrthogonal();
+  const Vec3 eye = A + 0.1 * (B - A) + 1.01 * scene.platform.leg().radius_m * side;
+  Camera cam = scene.cameras[0];
+  cam.intrinsics.distortion = {0, 0, 0, 0, 0};
+  cam.T_base_camera = LookAt(eye, B, side.cross(u)).value();
+  return cam;
+}
+
+// Seeded platforms and cameras (the default scene and two random ones, and a camera inside a leg's box),
+// photoreal and flat.
 TEST(EdgeBandTest, IsTheOnePassAwayFromTheOutlinesAndTheSupersampledImageNearThem) {
   const int N = 4;
   size_t band_pixels = 0, band_exact = 0, differs_from_one_pass = 0, outside_pixels = 0;
   for (const Shading shading : {Shading::kPhotoreal, Shading::kFlat}) {
     Renderer edge(Options(shading, 1, N)), one(Options(shading, 1, 0)), full(Options(shading, N, 0));
-    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-      const Scene scene = seed == 1 ? DefaultScene() : RandomScene(seed);
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      const Scene scene = seed == 1 || seed == 4 ? DefaultScene() : RandomScene(seed);
       PosePlan plan = scene.pose_plan;
       plan.count = 1;
-      const Iso3 pose = ResolvePosePlan(scene.platform, plan, seed).front();
-      const Camera& cam = scene.cameras[seed % scene.cameras.size()];
+      const Iso3 pose = seed == 4 ? scene.platform.T_base_effector_home() : ResolvePosePlan(scene.platform, plan, seed).front();
+      const Camera cam = seed == 4 ? InsideLegBox(scene, pose) : scene.cameras[seed % scene.cameras.size()];
       const RenderedImage e = edge.Render(scene, cam, cam.intrinsics, pose);
       const RenderedImage o = one.Render(scene, cam, cam.intrinsics, pose);
       const RenderedImage f = full.Render(scene, cam, cam.intrinsics, pose);
