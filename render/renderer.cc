@@ -253,7 +253,7 @@ struct Renderer::Frame {
   bool analytic = false;                     // one pass, exact coverage of the cylinders' silhouettes
   bool band = false;                         // the edge band's passes (edge_samples)
   // In the band's passes: the meshed triangles that touch the band's tiles, and per cylinder the tile
-  // quads that its box's image touches (first vertex, count), all after mesh.vertices in the buffer.
+  // quads that its image touches (first vertex, count), all after mesh.vertices in the buffer.
   int band_mesh_first = 0, band_mesh_count = 0;
   int band_tiles_first = 0, band_tiles_count = 0;  // quads over all the band's tiles
   std::vector<std::pair<int, int>> band_cylinders;
@@ -524,7 +524,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   for (const size_t index : f.far_to_near) {
     const CylinderImpostor& c = f.mesh.cylinders[index];
-    if (f.band && f.band_cylinders[index].second == 0) continue;  // its box's image touches no band tile
+    if (f.band && f.band_cylinders[index].second == 0) continue;  // its image touches no band tile
     // Exact coverage needs the silhouette lines: the truth's (scenes/leg_projection.h), with line 2
     // negated so that both are positive inside. Without them (the camera inside the cylinder, or an
     // end behind it) the cylinder is point-sampled.
@@ -661,10 +661,11 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
 // the fragments drawn at it, and only band pixels are kept, so geometry that reaches no band tile can go:
 // - the meshed triangles whose image's bounding box (grown by 1 px, the passes' sub-pixel shifts) touches
 //   no band tile are left out (the others keep their order), sparing their vertex work in every pass;
-// - each cylinder is drawn over the band tiles that its box's image (convex hull, grown by 1 px) touches,
-//   as window-space quads, instead of over its box: its shader casts the pixel's ray from gl_FragCoord, so
-//   it gives the same fragments, and the box's pixels away from the band are not shaded. A cylinder with
-//   a box corner at or behind the near plane (no bounded image) is drawn over every band tile.
+// - each cylinder is drawn over the band tiles that its image touches (the convex hull of its end circles'
+//   images, grown by the sampling's sagitta and 1.5 px for the shifts), as window-space quads, instead of
+//   over its box: its shader casts the pixel's ray from gl_FragCoord, so it gives the same fragments, and
+//   the box's pixels away from the band are not shaded. A cylinder with a point at or behind the near
+//   plane (no bounded image) is drawn over every band tile.
 void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, int TW, int TH) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;

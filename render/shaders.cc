@@ -379,7 +379,7 @@ const char* const kEmptyFragment = R"(#version 450 core
 void main() {}
 )";
 
-// The edge band's passes draw each cylinder over the band's tiles that its box's image touches, not over
+// The edge band's passes draw each cylinder over the band's tiles that its image touches, not over
 // its box: the cylinder's shader casts its ray from gl_FragCoord alone, so any covering geometry gives the
 // same fragments. a_p_camera.xy holds the quad's window position (pixels, GL rows from the bottom).
 const char* const kTileVertex = R"(#version 450 core
