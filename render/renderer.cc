@@ -784,7 +784,7 @@ void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, in
 // the one pass's value there. The passes are scissored to the band's bounding box, and depth 0 outside the
 // band rejects the meshes' fragments there before they are shaded (llvmpipe's early depth test; a discard
 // in the shader would not spare the shading). The cylinders' fragments, whose shader writes its depth, are
-// tested after it: they are still shaded over the whole box.
+// tested after it: they are drawn over the band's tiles alone (BandGeometry).
 void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
