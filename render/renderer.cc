@@ -21,17 +21,32 @@ constexpr double kNear = 0.02, kFar = 20.0;  // the shadow maps'; a frame's far 
 constexpr int kMaxLights = 4;
 constexpr int kBandTile = 4;  // px: the edge band's passes draw the cylinders over the band's tiles of this size
 
-// Two triangles over the pixels [x0, x1) x [y0, y1) (window coordinates, kTileVertex's a_p_camera.xy).
-void AppendQuad(int x0, int y0, int x1, int y1, std::int32_t material, std::int32_t leg, std::vector<MeshVertex>* out) {
+// Window-space quads (kTileVertex: a_p_camera.xy in normalised device coordinates) over the runs of
+// consecutive tiles in each row of tiles [tx0, tx1] x [ty0, ty1] (kBandTile px each, GL rows, a W x H
+// viewport) that draw(tx, ty) accepts, two triangles each.
+template <typename Draw>
+void AppendTileRuns(int W, int H, int tx0, int tx1, int ty0, int ty1, std::int32_t material, std::int32_t leg,
+                    const Draw& draw, std::vector<MeshVertex>* out) {
   MeshVertex v{};
   v.material = material;
   v.leg = leg;
-  for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{x1, y0}, std::pair{x1, y1}, std::pair{x0, y0}, std::pair{x1, y1},
-                             std::pair{x0, y1}}) {
-    v.p_camera[0] = static_cast<float>(x);
-    v.p_camera[1] = static_cast<float>(y);
-    out->push_back(v);
-  }
+  const auto quad = [&](int x0, int y0, int x1, int y1) {  // pixels [x0, x1) x [y0, y1)
+    for (const auto& [x, y] : {std::pair{x0, y0}, std::pair{x1, y0}, std::pair{x1, y1}, std::pair{x0, y0},
+                               std::pair{x1, y1}, std::pair{x0, y1}}) {
+      v.p_camera[0] = static_cast<float>(2.0 * x / W - 1.0);
+      v.p_camera[1] = static_cast<float>(2.0 * y / H - 1.0);
+      out->push_back(v);
+    }
+  };
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0, run = -1; tx <= tx1 + 1; ++tx) {  // run: the current run's first tile
+      const bool in = tx <= tx1 && draw(tx, ty);
+      if (in && run < 0) run = tx;
+      if (!in && run >= 0) {
+        quad(run * kBandTile, ty * kBandTile, std::min(W, tx * kBandTile), std::min(H, (ty + 1) * kBandTile));
+        run = -1;
+      }
+    }
 }
 
 double RadicalInverse2(std::uint32_t i) {
@@ -253,7 +268,7 @@ struct Renderer::Frame {
   bool analytic = false;                     // one pass, exact coverage of the cylinders' silhouettes
   bool band = false;                         // the edge band's passes (edge_samples)
   // In the band's passes: the meshed triangles that touch the band's tiles, and per cylinder the tile
-  // quads that its image touches (first vertex, count), all after mesh.vertices in the buffer.
+  // quads that its image touches (first vertex, count): what the vertex buffer holds in those passes.
   int band_mesh_first = 0, band_mesh_count = 0;
   int band_tiles_first = 0, band_tiles_count = 0;  // quads over all the band's tiles
   std::vector<std::pair<int, int>> band_cylinders;
@@ -515,7 +530,6 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   const GLuint cyl = f.band ? g.cylinder_tiles[m] : g.cylinder[m];
   gl.UseProgram(cyl);
   SetMatrix(gl, cyl, "u_projection", P);
-  if (f.band) gl.Uniform2f(gl.GetUniformLocation(cyl, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
   gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(f.k.fx), static_cast<float>(f.k.fy),
                static_cast<float>(cx), static_cast<float>(cy));
   // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
@@ -601,7 +615,6 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
       gl.Enable(GL_DEPTH_TEST);
       gl.DepthFunc(GL_ALWAYS);
       gl.UseProgram(g.band_depth);
-      gl.Uniform2f(gl.GetUniformLocation(g.band_depth, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
       gl.BindVertexArray(g.vao);
       gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);  // depth alone: the band keeps the background
       gl.DrawArrays(GL_TRIANGLES, f.band_tiles_first, f.band_tiles_count);
@@ -645,7 +658,6 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
     gl.Uniform1i(gl.GetUniformLocation(accumulate, "u_pass"), kMaxLights);
     gl.Uniform1f(gl.GetUniformLocation(accumulate, "u_weight"), weight);
     if (f.band) {
-      gl.Uniform2f(gl.GetUniformLocation(accumulate, "u_viewport"), static_cast<float>(f.W), static_cast<float>(f.H));
       gl.BindVertexArray(g.vao);
       gl.DrawArrays(GL_TRIANGLES, f.band_tiles_first, f.band_tiles_count);
     } else {
@@ -657,7 +669,7 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
   return single ? g.pass_fbo : g.accum_fbo;
 }
 
-// What the edge band's passes draw, appended to the frame's vertex buffer. A pixel's value depends only on
+// What the edge band's passes draw, in the frame's vertex buffer in place of its meshes. A pixel's value depends only on
 // the fragments drawn at it, and only band pixels are kept, so geometry that reaches no band tile can go:
 // - the meshed triangles whose image's bounding box (grown by 1 px, the passes' sub-pixel shifts) touches
 //   no band tile are left out (the others keep their order), sparing their vertex work in every pass;
@@ -677,28 +689,30 @@ void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, in
     for (int tx = 0; tx < TW; ++tx)
       sat[at(tx + 1, ty + 1)] = tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)] +
                                 sat[at(tx, ty + 1)] + sat[at(tx + 1, ty)] - sat[at(tx, ty)];
+  // The tile (clamped to the grid) of window coordinate x, in a grid of n tiles.
+  const auto tile_of = [](double x, int n) { return std::clamp(static_cast<int>(std::floor(x / kBandTile)), 0, n - 1); };
   const auto any_tile = [&](double x0, double y0, double x1, double y1) {  // window coordinates (px)
-    const int tx0 = std::clamp(static_cast<int>(std::floor(x0 / kBandTile)), 0, TW - 1);
-    const int tx1 = std::clamp(static_cast<int>(std::floor(x1 / kBandTile)), 0, TW - 1);
-    const int ty0 = std::clamp(static_cast<int>(std::floor(y0 / kBandTile)), 0, TH - 1);
-    const int ty1 = std::clamp(static_cast<int>(std::floor(y1 / kBandTile)), 0, TH - 1);
     if (x1 < 0.0 || y1 < 0.0 || x0 > W || y0 > H) return false;
+    const int tx0 = tile_of(x0, TW), tx1 = tile_of(x1, TW), ty0 = tile_of(y0, TH), ty1 = tile_of(y1, TH);
     return sat[at(tx1 + 1, ty1 + 1)] - sat[at(tx0, ty1 + 1)] - sat[at(tx1 + 1, ty0)] + sat[at(tx0, ty0)] > 0;
   };
   // A camera-frame point's window position: u = fx x / z + cx is the image column (centres at integers),
   // the window's x is u + 1/2 and its y (rows from the bottom) H - v - 1/2.
-  const auto window = [&f, H](const float* p, Vec2* w) {
-    if (!(static_cast<double>(p[2]) > kNear)) return false;
-    const double z = p[2], u = f.k.fx * static_cast<double>(p[0]) / z + f.k.cx, v = f.k.fy * static_cast<double>(p[1]) / z + f.k.cy;
-    *w = Vec2(u + 0.5, H - v - 0.5);
+  const auto window = [&f, H](const Vec3& p, Vec2* w) {
+    if (!(p.z() > kNear)) return false;
+    *w = Vec2(f.k.fx * p.x() / p.z() + f.k.cx + 0.5, H - (f.k.fy * p.y() / p.z() + f.k.cy) - 0.5);
     return true;
   };
-  std::vector<MeshVertex> vertices = f.mesh.vertices;
-  f.band_mesh_first = static_cast<int>(vertices.size());
+  // The band passes draw nothing else, and the frame's other passes are done: the buffer holds these alone.
+  std::vector<MeshVertex> vertices;
+  f.band_mesh_first = 0;
   for (int t = 0; t + 2 < f.mesh.mesh_vertex_count; t += 3) {
     Vec2 w[3];
     bool keep = false, bounded = true;
-    for (int i = 0; i < 3; ++i) bounded = bounded && window(f.mesh.vertices[static_cast<size_t>(t + i)].p_camera, &w[i]);
+    for (int i = 0; i < 3; ++i) {
+      const float* p = f.mesh.vertices[static_cast<size_t>(t + i)].p_camera;
+      bounded = bounded && window(Vec3(p[0], p[1], p[2]), &w[i]);
+    }
     if (!bounded) {
       keep = true;
     } else {
@@ -709,17 +723,11 @@ void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, in
       for (int i = 0; i < 3; ++i) vertices.push_back(f.mesh.vertices[static_cast<size_t>(t + i)]);
   }
   f.band_mesh_count = static_cast<int>(vertices.size()) - f.band_mesh_first;
+  const auto band_tile = [&tiles, TW](int tx, int ty) {
+    return tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)] != 0;
+  };
   f.band_tiles_first = static_cast<int>(vertices.size());
-  for (int ty = 0; ty < TH; ++ty)
-    for (int tx = 0, span = -1; tx <= TW; ++tx) {  // runs of band tiles in each row, one quad each
-      const bool band = tx < TW && tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)];
-      if (band && span < 0) span = tx;
-      if (!band && span >= 0) {
-        AppendQuad(span * kBandTile, ty * kBandTile, std::min(W, tx * kBandTile), std::min(H, (ty + 1) * kBandTile), 0, 0,
-                   &vertices);
-        span = -1;
-      }
-    }
+  AppendTileRuns(W, H, 0, TW - 1, 0, TH - 1, 0, 0, band_tile, &vertices);
   f.band_tiles_count = static_cast<int>(vertices.size()) - f.band_tiles_first;
   f.band_cylinders.assign(f.mesh.cylinders.size(), {0, 0});
   for (size_t ci = 0; ci < f.mesh.cylinders.size(); ++ci) {
@@ -736,9 +744,8 @@ void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, in
       const double a = 2.0 * M_PI * (i % kRim) / kRim;
       const Vec3 p = c.start_camera + (i < kRim ? 0.0 : c.length_m) * c.u_camera +
                      c.radius_m * (std::cos(a) * e1 + std::sin(a) * e2);
-      const float pf[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
       Vec2 w;
-      bounded = window(pf, &w);
+      bounded = window(p, &w);
       z_min = std::min(z_min, p.z());
       lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
       corners.emplace_back(static_cast<float>(w.x()), static_cast<float>(w.y()));
@@ -748,29 +755,17 @@ void Renderer::BandGeometry(Frame& f, const std::vector<std::uint8_t>& tiles, in
     int tx0 = 0, tx1 = TW - 1, ty0 = 0, ty1 = TH - 1;
     if (bounded) {
       cv::convexHull(corners, hull);
-      const auto tile_of = [](double x, int n) { return std::clamp(static_cast<int>(std::floor(x / kBandTile)), 0, n - 1); };
       const double m = 1.5 + sagitta_px;
       tx0 = tile_of(lo.x() - m, TW), ty0 = tile_of(lo.y() - m, TH);
       tx1 = tile_of(hi.x() + m, TW), ty1 = tile_of(hi.y() + m, TH);
       if (hi.x() + m < 0.0 || hi.y() + m < 0.0 || lo.x() - m > W || lo.y() - m > H) tx1 = tx0 - 1;  // off screen
     }
     const int first = static_cast<int>(vertices.size());
-    for (int ty = ty0; ty <= ty1; ++ty) {
-      int span = -1;  // first tile of the current run of drawn tiles in this row
-      for (int tx = tx0; tx <= tx1 + 1; ++tx) {
-        bool draw = false;
-        if (tx <= tx1 && tiles[static_cast<size_t>(ty) * static_cast<size_t>(TW) + static_cast<size_t>(tx)]) {
-          const cv::Point2f centre((tx + 0.5f) * kBandTile, (ty + 0.5f) * kBandTile);
-          draw = !bounded || cv::pointPolygonTest(hull, centre, true) >= -reach;
-        }
-        if (draw && span < 0) span = tx;
-        if (!draw && span >= 0) {
-          AppendQuad(span * kBandTile, ty * kBandTile, std::min(W, tx * kBandTile), std::min(H, (ty + 1) * kBandTile),
-                     c.material, c.leg, &vertices);
-          span = -1;
-        }
-      }
-    }
+    AppendTileRuns(W, H, tx0, tx1, ty0, ty1, c.material, c.leg, [&](int tx, int ty) {
+      if (!band_tile(tx, ty)) return false;
+      const cv::Point2f centre((tx + 0.5f) * kBandTile, (ty + 0.5f) * kBandTile);
+      return !bounded || cv::pointPolygonTest(hull, centre, true) >= -reach;
+    }, &vertices);
     f.band_cylinders[ci] = {first, static_cast<int>(vertices.size()) - first};
   }
   gl.BindVertexArray(g.vao);

@@ -381,18 +381,17 @@ void main() {}
 
 // The edge band's passes draw each cylinder over the band's tiles that its image touches, not over
 // its box: the cylinder's shader casts its ray from gl_FragCoord alone, so any covering geometry gives the
-// same fragments. a_p_camera.xy holds the quad's window position (pixels, GL rows from the bottom).
+// same fragments. a_p_camera.xy holds the quad's corner in normalised device coordinates.
 const char* const kTileVertex = R"(#version 450 core
 layout(location = 0) in vec3 a_p_camera;
 layout(location = 4) in int a_material;
 layout(location = 5) in int a_leg;
-uniform vec2 u_viewport;
 flat out int v_material;
 flat out int v_leg;
 void main() {
   v_material = a_material;
   v_leg = a_leg;
-  gl_Position = vec4(2.0 * a_p_camera.xy / u_viewport - 1.0, 0.0, 1.0);
+  gl_Position = vec4(a_p_camera.xy, 0.0, 1.0);
 }
 )";
 
@@ -405,11 +404,9 @@ void main() {
 
 const char* const kBandDepthFragment = R"(#version 450 core
 uniform sampler2D u_band_mask;
-layout(location = 0) out float o_value;
 void main() {
   if (texelFetch(u_band_mask, ivec2(gl_FragCoord.xy), 0).r < 0.5) discard;
-  gl_FragDepth = 1.0;
-  o_value = 0.0;
+  gl_FragDepth = 1.0;  // (colour writes are off)
 }
 )";
 
