@@ -25,6 +25,7 @@ struct DetectArgs {
        full_frame_edges = false;
   int threads = 2;
   double model_error_scale = 3.0;
+  double profile_consistency_sd = StepFitOptions{}.profile_consistency_sd;
 };
 
 void RunDetect(const DetectArgs& a) {
@@ -36,6 +37,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.width_rescue = a.width_rescue;
   o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
+  o.detector.step.profile_consistency_sd = a.profile_consistency_sd;
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -97,6 +99,12 @@ void AddDetectCommand(CLI::App& app) {
                   "Model detector: the reported outline offset sigma adds this many times the profiles' misfit "
                   "(residual beyond the image noise) over the edge slope to the edge points' scatter (default 3; "
                   "0: the scatter alone; docs/vision.md)")
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--profile-consistency", a->profile_consistency_sd,
+                  "Model detector: a profile whose own edge lies more than this many robust standard deviations "
+                  "off the line through the other profiles' edges (another edge beside the outline: a floor edge, a "
+                  "shadow) is left out and the line refitted, up to 3 rounds (e.g. 2.5; default 0: every profile "
+                  "kept; docs/vision.md)")
       ->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--step-curvature", a->step_curvature,
                 "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "

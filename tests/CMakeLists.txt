@@ -142,6 +142,11 @@ if(SGCAL_BUILD_RENDER)
            ${CMAKE_CURRENT_BINARY_DIR}/cli_width_rescue_truth.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py
            ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json)
   set_tests_properties(cli.detect_width_rescue PROPERTIES DEPENDS cli.detect_truth_report)
+  # --profile-consistency (profiles whose own edge is off the others' left out): the flat-render bounds still hold.
+  add_test(NAME cli.detect_profile_consistency COMMAND /bin/sh -c "\"$0\" -q detect --profile-consistency 2.5 --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_consistency_obs.json
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_consistency_truth.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py)
+  set_tests_properties(cli.detect_profile_consistency PROPERTIES DEPENDS cli.render_flat)
   add_test(NAME cli.detect_truth_report_is_input COMMAND ${CLI_TEST} 2 "is the input" -- ${SGCAL_BIN} detect
            --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tr_same.json
            --truth-report ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat/manifest.json)

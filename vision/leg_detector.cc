@@ -55,6 +55,10 @@ std::string DetectorOptions::Validate() const {
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
   if (!(model_error_scale >= 0.0 && model_error_scale <= 1000.0))
     return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
+  if (!(step.profile_consistency_sd >= 0.0 && step.profile_consistency_sd <= 1000.0))
+    return fmt::format("step.profile_consistency_sd: expected in [0, 1000], got {}", step.profile_consistency_sd);
+  if (step.profile_consistency_rounds < 0 || step.profile_consistency_rounds > 100)
+    return fmt::format("step.profile_consistency_rounds: expected in [0, 100], got {}", step.profile_consistency_rounds);
   if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
   if (!(min_clear_fraction >= 0.0 && min_clear_fraction <= 1.0))
     return fmt::format("min_clear_fraction: expected in [0, 1], got {}", min_clear_fraction);

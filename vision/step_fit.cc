@@ -1,5 +1,6 @@
 #include "vision/step_fit.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -99,8 +100,246 @@ double TabulatedErf(double x) {
          (-2 * t3 + 3 * t2) * table.f[i + 1] + (t3 - t2) * kErfDx * table.df[i + 1];
 }
 
-}  // namespace
+// Levenberg-Marquardt on the three common unknowns (delta, phi, b), each profile's four linear
+// unknowns eliminated per profile (a 4x4 Schur complement), the Huber loss on each profile's
+// residual norm by reweighting: the problem ceres::Solve had, without its general sparse
+// machinery (which was most of the detector's time). Returns the robust cost (not finite: failed).
+double SolveJoint(const std::vector<const ProfileCost*>& costs, size_t N, double huber, double span, double* line,
+                  double* blur, std::vector<std::array<double, 4>>* profiles_io) {
+  const size_t K = costs.size();
+  auto& profiles = *profiles_io;
+  // One evaluation of every profile at a point: residuals and Jacobians (kept, so that an accepted
+  // step's evaluation also gives the next normal equations), and the robust cost
+  // 1/2 sum_k rho(|r_k|^2): Ceres's HuberLoss on each profile's residual block as a whole (the
+  // objective this fit has always had), i.e. least squares within a profile, and a profile whose
+  // residual norm exceeds the scale (clutter, a misfit) weighted down as a whole.
+  struct Evaluation {
+    std::vector<double> r, J0, J1, J2;  // per profile k: r[k N + j], J0[2 (k N + j) + i], ...
+    std::vector<double> weight;         // rho'(|r_k|^2)
+    double cost = 0.0;
+  };
+  auto evaluate = [&](const double* g_line, const double* g_blur, const std::vector<std::array<double, 4>>& p,
+                      Evaluation* e) {
+    e->r.resize(K * N), e->J0.resize(2 * K * N), e->J1.resize(K * N), e->J2.resize(4 * K * N), e->weight.resize(K);
+    e->cost = 0.0;
+    for (size_t k = 0; k < K; ++k) {
+      const double* params[3] = {g_line, g_blur, p[k].data()};
+      double* jac[3] = {e->J0.data() + 2 * k * N, e->J1.data() + k * N, e->J2.data() + 4 * k * N};
+      double* r = e->r.data() + k * N;
+      if (!costs[k]->Evaluate(params, r, jac)) {
+        e->cost = HUGE_VAL;
+        return;
+      }
+      double s2 = 0.0;
+      for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
+      const bool inlier = s2 <= huber * huber;
+      e->weight[k] = inlier ? 1.0 : huber / std::sqrt(s2);
+      e->cost += 0.5 * (inlier ? s2 : 2.0 * huber * std::sqrt(s2) - huber * huber);
+    }
+  };
+  Evaluation current, trial_eval;
+  evaluate(line, blur, profiles, &current);
+  double cost = current.cost;
+  double lambda = 1e-4;
+  bool converged = false;
+  std::vector<Eigen::Matrix4d> A_inv(K);
+  std::vector<Eigen::Matrix<double, 4, 3>> B(K);
+  std::vector<Eigen::Vector4d> bp(K);
+  std::vector<std::array<double, 4>> trial_profiles(K);
+  std::vector<Eigen::Matrix4d> A(K);
+  std::vector<Eigen::Matrix<double, 4, 3>> Bk(K);
+  for (int iteration = 0; iteration < 30 && !converged && std::isfinite(cost); ++iteration) {
+    // Weighted normal equations per profile, at the current point.
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d bg = Eigen::Vector3d::Zero();
+    for (size_t k = 0; k < K; ++k) {
+      const double* r = current.r.data() + k * N;
+      const double* J0 = current.J0.data() + 2 * k * N;
+      const double* J1 = current.J1.data() + k * N;
+      const double* J2 = current.J2.data() + 4 * k * N;
+      Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
+      Eigen::Matrix<double, 4, 3> b = Eigen::Matrix<double, 4, 3>::Zero();
+      Eigen::Vector4d rp = Eigen::Vector4d::Zero();
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rg = Eigen::Vector3d::Zero();
+      for (size_t j = 0; j < N; ++j) {
+        const Eigen::Vector4d jp(J2[4 * j], J2[4 * j + 1], J2[4 * j + 2], J2[4 * j + 3]);
+        const Eigen::Vector3d jg(J0[2 * j], J0[2 * j + 1], J1[j]);
+        a.noalias() += jp * jp.transpose();
+        b.noalias() += jp * jg.transpose();
+        c.noalias() += jg * jg.transpose();
+        rp += r[j] * jp;
+        rg += r[j] * jg;
+      }
+      const double w = current.weight[k];
+      A[k] = w * a;
+      Bk[k] = w * b;
+      bp[k] = w * rp;
+      C.noalias() += w * c;
+      bg += w * rg;
+    }
+    // Damped steps until one lowers the cost.
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      Eigen::Matrix3d S = C + lambda * Eigen::Matrix3d(C.diagonal().cwiseMax(1e-12).asDiagonal());
+      Eigen::Vector3d v = bg;
+      for (size_t k = 0; k < K; ++k) {
+        const Eigen::Matrix4d Ad = A[k] + lambda * Eigen::Matrix4d(A[k].diagonal().cwiseMax(1e-12).asDiagonal());
+        A_inv[k] = Ad.inverse();
+        B[k] = A_inv[k] * Bk[k];
+        S.noalias() -= Bk[k].transpose() * B[k];
+        v.noalias() -= B[k].transpose() * bp[k];
+      }
+      const Eigen::Vector3d dg = -S.ldlt().solve(v);
+      double trial_line[2] = {line[0] + dg[0], line[1] + dg[1]};
+      double trial_blur[1] = {blur[0] + dg[2]};
+      double step_norm = dg.squaredNorm();
+      for (size_t k = 0; k < K; ++k) {
+        const Eigen::Vector4d dp = -(A_inv[k] * bp[k] + B[k] * dg);
+        step_norm += dp.squaredNorm();
+        for (int i = 0; i < 4; ++i) trial_profiles[k][static_cast<size_t>(i)] = profiles[k][static_cast<size_t>(i)] + dp[i];
+      }
+      double trial = HUGE_VAL;
+      if (dg.allFinite()) {
+        evaluate(trial_line, trial_blur, trial_profiles, &trial_eval);
+        trial = trial_eval.cost;
+      }
+      if (trial < cost) {
+        // Ceres's default function tolerance; or a step below 1e-6 px along the whole line.
+        converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < 1e-6;
+        line[0] = trial_line[0];
+        line[1] = trial_line[1];
+        blur[0] = trial_blur[0];
+        profiles.swap(trial_profiles);
+        std::swap(current, trial_eval);
+        cost = trial;
+        lambda = std::max(lambda / 3.0, 1e-9);
+        break;
+      }
+      lambda *= 4.0;
+      if (lambda > 1e8 || step_norm < 1e-24) {
+        converged = true;  // no step lowers the cost: at the minimum to working precision
+        break;
+      }
+    }
+  }
+  return cost;
+}
 
+// Each profile's own edge: its offset eps_k from the joint line (e_k = delta + tau_k tan(phi) + eps_k) and its
+// four linear unknowns fitted to that profile alone (the joint angle and blur), by Levenberg-Marquardt from the
+// joint solution; Var eps_k = sigma_k^2 [(J^T J)^-1]_00, sigma_k^2 the profile's residual variance (at least the
+// median profile's). A robust line through the eps_k (Tukey IRLS on eps_k / sd_k, from the joint line) keeps
+// the profiles within `threshold` sd of it: one whose step is another edge (a floor edge along the
+// outline, a shadow) sits far off the others, though the joint fit explains its intensities about as well
+// as any (its line moves to do so). Returns the profiles to keep.
+std::vector<char> ConsistentProfiles(const std::vector<const ProfileCost*>& costs, size_t N,
+                                     const std::vector<double>& taus, const double* line, const double* blur,
+                                     const std::vector<std::array<double, 4>>& profiles, double half_width,
+                                     double threshold) {
+  const size_t K = costs.size();
+  std::vector<double> eps(K, 0.0), h00(K, HUGE_VAL), s2(K, HUGE_VAL);
+  std::vector<char> keep(K, 1);
+  std::vector<double> r(N), J0(2 * N), J1(N), J2(4 * N);
+  for (size_t k = 0; k < K; ++k) {
+    double e = 0.0;
+    std::array<double, 4> p = profiles[k];
+    auto eval = [&](double e_try, const std::array<double, 4>& p_try, bool jac) {
+      const double l[2] = {line[0] + e_try, line[1]};
+      const double* params[3] = {l, blur, p_try.data()};
+      double* jacs[3] = {J0.data(), J1.data(), J2.data()};
+      if (!costs[k]->Evaluate(params, r.data(), jac ? jacs : nullptr)) return HUGE_VAL;
+      double c = 0.0;
+      for (double v : r) c += v * v;
+      return c;
+    };
+    double c = eval(e, p, true), lambda = 1e-3;
+    Eigen::Matrix<double, 5, 5> H;
+    for (int it = 0; it < 20 && std::isfinite(c); ++it) {
+      H.setZero();
+      Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
+      for (size_t j = 0; j < N; ++j) {
+        const Eigen::Matrix<double, 5, 1> jj(J0[2 * j], J2[4 * j], J2[4 * j + 1], J2[4 * j + 2], J2[4 * j + 3]);
+        H.noalias() += jj * jj.transpose();
+        g += r[j] * jj;
+      }
+      bool stepped = false;
+      for (int attempt = 0; attempt < 8 && !stepped; ++attempt) {
+        Eigen::Matrix<double, 5, 5> Hd = H;
+        Hd.diagonal() += lambda * H.diagonal().cwiseMax(1e-12);
+        const Eigen::Matrix<double, 5, 1> dx = -Hd.ldlt().solve(g);
+        if (!dx.allFinite()) break;
+        std::array<double, 4> pt = p;
+        for (int i = 0; i < 4; ++i) pt[static_cast<size_t>(i)] += dx[i + 1];
+        const double ct = eval(e + dx[0], pt, false);
+        if (ct < c) {
+          e += dx[0], p = pt, c = eval(e, p, true);  // again with the Jacobian at the new point
+          lambda = std::max(lambda / 3.0, 1e-9);
+          stepped = true;
+          if (std::abs(dx[0]) < 1e-5) it = 1000;
+        } else {
+          lambda *= 4.0;
+        }
+      }
+      if (!stepped) break;
+    }
+    if (!std::isfinite(c) || std::abs(line[0] + e) > half_width || std::abs(e) > half_width) {
+      keep[k] = 0;
+      continue;
+    }
+    const Eigen::Matrix<double, 5, 5> Hinv = H.inverse();
+    if (!Hinv.allFinite() || !(Hinv(0, 0) > 0.0)) continue;  // no information on its edge: kept, weightless
+    eps[k] = e, h00[k] = Hinv(0, 0), s2[k] = c / static_cast<double>(N - 5);
+  }
+  std::vector<double> finite;
+  for (size_t k = 0; k < K; ++k)
+    if (std::isfinite(s2[k])) finite.push_back(s2[k]);
+  if (finite.size() < 3) return keep;
+  std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2), finite.end());
+  const double s2_floor = finite[finite.size() / 2];
+  std::vector<double> var(K, HUGE_VAL);
+  for (size_t k = 0; k < K; ++k)
+    if (std::isfinite(h00[k])) var[k] = std::max(s2[k], s2_floor) * h00[k];
+  // The profiles' edges scatter more than their own residuals say (neighbouring samples share pixels, the
+  // shading varies from profile to profile): their sd scaled by the robust scatter (1.4826 MAD) of eps_k / sd_k
+  // about the joint line, when above 1.
+  {
+    std::vector<double> z;
+    for (size_t k = 0; k < K; ++k)
+      if (keep[k] && std::isfinite(var[k])) z.push_back(std::abs(eps[k]) / std::sqrt(var[k]));
+    if (z.size() < 3) return keep;
+    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
+    const double scale = std::max(1.0, 1.4826 * z[z.size() / 2]);
+    for (double& x : var) x *= scale * scale;
+  }
+  // Tukey IRLS for eps = u + v tau, from the joint line (u = v = 0).
+  double u = 0.0, v = 0.0;
+  constexpr double kTukey = 4.685;
+  for (int it = 0; it < 20; ++it) {
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    for (size_t k = 0; k < K; ++k) {
+      if (!keep[k] || !std::isfinite(var[k])) continue;
+      const double z = (eps[k] - u - v * taus[k]) / std::sqrt(var[k]);
+      if (std::abs(z) >= kTukey) continue;
+      const double t = 1.0 - (z / kTukey) * (z / kTukey);
+      const double w = t * t / var[k];
+      const Eigen::Vector2d x(1.0, taus[k]);
+      A.noalias() += w * x * x.transpose();
+      b += w * eps[k] * x;
+    }
+    const Eigen::Vector2d sol = A.ldlt().solve(b);
+    if (!sol.allFinite()) break;
+    const bool done = std::abs(sol[0] - u) + std::abs(sol[1] - v) * 100.0 < 1e-6;
+    u = sol[0], v = sol[1];
+    if (done) break;
+  }
+  for (size_t k = 0; k < K; ++k)
+    if (keep[k] && std::isfinite(var[k]) && std::abs(eps[k] - u - v * taus[k]) > threshold * std::sqrt(var[k]))
+      keep[k] = 0;
+  return keep;
+}
+
+}  // namespace
 double StepFitErf(double x) { return TabulatedErf(x); }
 
 ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px, int inside)
@@ -217,132 +456,37 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     samples.push_back(std::move(I));
   }
   if (samples.size() < 10) return std::nullopt;
-  // Levenberg-Marquardt on the three common unknowns (delta, phi, b), each profile's four linear
-  // unknowns eliminated per profile (a 4x4 Schur complement), the Huber loss on each profile's
-  // residual norm by reweighting: the problem ceres::Solve had, without its general sparse
-  // machinery (which was most of the detector's time).
-  const size_t K = samples.size(), N = offsets.size();
-  profiles.resize(K);
-  std::vector<std::unique_ptr<ProfileCost>> costs;  // not movable (a ceres::CostFunction)
-  for (size_t k = 0; k < K; ++k) {
+  const size_t N = offsets.size();
+  std::vector<std::unique_ptr<ProfileCost>> owned;  // not movable (a ceres::CostFunction)
+  std::vector<const ProfileCost*> costs;
+  profiles.resize(samples.size());
+  for (size_t k = 0; k < samples.size(); ++k) {
     const auto& I = samples[k];
     profiles[k] = {0.5 * (I.front() + I.back()), 0.5 * (I.back() - I.front()), 0.0, 0.0};
-    costs.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k], inside));
+    owned.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k], inside));
+    costs.push_back(owned.back().get());
   }
-  const double huber = o.huber_scale;
-  // One evaluation of every profile at a point: residuals and Jacobians (kept, so that an accepted
-  // step's evaluation also gives the next normal equations), and the robust cost
-  // 1/2 sum_k rho(|r_k|^2): Ceres's HuberLoss on each profile's residual block as a whole (the
-  // objective this fit has always had), i.e. least squares within a profile, and a profile whose
-  // residual norm exceeds the scale (clutter, a misfit) weighted down as a whole.
-  struct Evaluation {
-    std::vector<double> r, J0, J1, J2;  // per profile k: r[k N + j], J0[2 (k N + j) + i], ...
-    std::vector<double> weight;         // rho'(|r_k|^2)
-    double cost = 0.0;
-  };
-  auto evaluate = [&](const double* g_line, const double* g_blur, const std::vector<std::array<double, 4>>& p,
-                      Evaluation* e) {
-    e->r.resize(K * N), e->J0.resize(2 * K * N), e->J1.resize(K * N), e->J2.resize(4 * K * N), e->weight.resize(K);
-    e->cost = 0.0;
-    for (size_t k = 0; k < K; ++k) {
-      const double* params[3] = {g_line, g_blur, p[k].data()};
-      double* jac[3] = {e->J0.data() + 2 * k * N, e->J1.data() + k * N, e->J2.data() + 4 * k * N};
-      double* r = e->r.data() + k * N;
-      if (!costs[k]->Evaluate(params, r, jac)) {
-        e->cost = HUGE_VAL;
-        return;
-      }
-      double s2 = 0.0;
-      for (size_t j = 0; j < N; ++j) s2 += r[j] * r[j];
-      const bool inlier = s2 <= huber * huber;
-      e->weight[k] = inlier ? 1.0 : huber / std::sqrt(s2);
-      e->cost += 0.5 * (inlier ? s2 : 2.0 * huber * std::sqrt(s2) - huber * huber);
-    }
-  };
-  Evaluation current, trial_eval;
-  evaluate(line, blur, profiles, &current);
-  double cost = current.cost;
-  double lambda = 1e-4;
-  bool converged = false;
-  std::vector<Eigen::Matrix4d> A_inv(K);
-  std::vector<Eigen::Matrix<double, 4, 3>> B(K);
-  std::vector<Eigen::Vector4d> bp(K);
-  std::vector<std::array<double, 4>> trial_profiles(K);
-  std::vector<Eigen::Matrix4d> A(K);
-  std::vector<Eigen::Matrix<double, 4, 3>> Bk(K);
-  for (int iteration = 0; iteration < 30 && !converged && std::isfinite(cost); ++iteration) {
-    // Weighted normal equations per profile, at the current point.
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d bg = Eigen::Vector3d::Zero();
-    for (size_t k = 0; k < K; ++k) {
-      const double* r = current.r.data() + k * N;
-      const double* J0 = current.J0.data() + 2 * k * N;
-      const double* J1 = current.J1.data() + k * N;
-      const double* J2 = current.J2.data() + 4 * k * N;
-      Eigen::Matrix4d a = Eigen::Matrix4d::Zero();
-      Eigen::Matrix<double, 4, 3> b = Eigen::Matrix<double, 4, 3>::Zero();
-      Eigen::Vector4d rp = Eigen::Vector4d::Zero();
-      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d rg = Eigen::Vector3d::Zero();
-      for (size_t j = 0; j < N; ++j) {
-        const Eigen::Vector4d jp(J2[4 * j], J2[4 * j + 1], J2[4 * j + 2], J2[4 * j + 3]);
-        const Eigen::Vector3d jg(J0[2 * j], J0[2 * j + 1], J1[j]);
-        a.noalias() += jp * jp.transpose();
-        b.noalias() += jp * jg.transpose();
-        c.noalias() += jg * jg.transpose();
-        rp += r[j] * jp;
-        rg += r[j] * jg;
-      }
-      const double w = current.weight[k];
-      A[k] = w * a;
-      Bk[k] = w * b;
-      bp[k] = w * rp;
-      C.noalias() += w * c;
-      bg += w * rg;
-    }
-    // Damped steps until one lowers the cost.
-    for (int attempt = 0; attempt < 10; ++attempt) {
-      Eigen::Matrix3d S = C + lambda * Eigen::Matrix3d(C.diagonal().cwiseMax(1e-12).asDiagonal());
-      Eigen::Vector3d v = bg;
-      for (size_t k = 0; k < K; ++k) {
-        const Eigen::Matrix4d Ad = A[k] + lambda * Eigen::Matrix4d(A[k].diagonal().cwiseMax(1e-12).asDiagonal());
-        A_inv[k] = Ad.inverse();
-        B[k] = A_inv[k] * Bk[k];
-        S.noalias() -= Bk[k].transpose() * B[k];
-        v.noalias() -= B[k].transpose() * bp[k];
-      }
-      const Eigen::Vector3d dg = -S.ldlt().solve(v);
-      double trial_line[2] = {line[0] + dg[0], line[1] + dg[1]};
-      double trial_blur[1] = {blur[0] + dg[2]};
-      double step_norm = dg.squaredNorm();
-      for (size_t k = 0; k < K; ++k) {
-        const Eigen::Vector4d dp = -(A_inv[k] * bp[k] + B[k] * dg);
-        step_norm += dp.squaredNorm();
-        for (int i = 0; i < 4; ++i) trial_profiles[k][static_cast<size_t>(i)] = profiles[k][static_cast<size_t>(i)] + dp[i];
-      }
-      double trial = HUGE_VAL;
-      if (dg.allFinite()) {
-        evaluate(trial_line, trial_blur, trial_profiles, &trial_eval);
-        trial = trial_eval.cost;
-      }
-      if (trial < cost) {
-        // Ceres's default function tolerance; or a step below 1e-6 px along the whole line.
-        converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < 1e-6;
-        line[0] = trial_line[0];
-        line[1] = trial_line[1];
-        blur[0] = trial_blur[0];
-        profiles.swap(trial_profiles);
-        std::swap(current, trial_eval);
-        cost = trial;
-        lambda = std::max(lambda / 3.0, 1e-9);
-        break;
-      }
-      lambda *= 4.0;
-      if (lambda > 1e8 || step_norm < 1e-24) {
-        converged = true;  // no step lowers the cost: at the minimum to working precision
-        break;
-      }
-    }
+  double cost = SolveJoint(costs, N, o.huber_scale, span, line, blur, &profiles);
+  int rejected = 0;
+  // Profiles inconsistent with the others left out and the line refitted, while some are (at most
+  // `profile_consistency_rounds` times, keeping at least 10 and half of them); a refit that fails keeps the last.
+  for (int round = 0; round < o.profile_consistency_rounds && o.profile_consistency_sd > 0.0 && std::isfinite(cost);
+       ++round) {
+    const std::vector<char> keep =
+        ConsistentProfiles(costs, N, taus, line, blur, profiles, o.half_width_px, o.profile_consistency_sd);
+    std::vector<const ProfileCost*> kept_costs;
+    std::vector<std::array<double, 4>> kept_profiles;
+    std::vector<double> kept_taus;
+    for (size_t k = 0; k < keep.size(); ++k)
+      if (keep[k]) kept_costs.push_back(costs[k]), kept_profiles.push_back(profiles[k]), kept_taus.push_back(taus[k]);
+    const size_t out = costs.size() - kept_costs.size();
+    if (out == 0 || kept_costs.size() < 10 || 2 * kept_costs.size() < samples.size()) break;
+    double kept_line[2] = {line[0], line[1]}, kept_blur[1] = {blur[0]};
+    const double kept_cost = SolveJoint(kept_costs, N, o.huber_scale, span, kept_line, kept_blur, &kept_profiles);
+    if (!std::isfinite(kept_cost) || !std::isfinite(kept_line[0]) || std::abs(kept_line[0]) > o.half_width_px) break;
+    cost = kept_cost, line[0] = kept_line[0], line[1] = kept_line[1], blur[0] = kept_blur[0];
+    costs.swap(kept_costs), profiles.swap(kept_profiles), taus.swap(kept_taus);
+    rejected += static_cast<int>(out);
   }
   if (!std::isfinite(cost) || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px) return std::nullopt;
   StepFit fit;
@@ -352,9 +496,10 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   const Vec2 p = p0 + line[0] * n0;
   fit.line = Eigen::Vector3d(n.x(), n.y(), -n.dot(p));
   fit.blur_px = std::abs(blur[0]);
-  fit.profiles = static_cast<int>(samples.size());
+  fit.profiles = static_cast<int>(profiles.size());
+  fit.rejected_profiles = rejected;
   for (const auto& pk : profiles) fit.jump_grey += 2.0 * std::abs(pk[1]) / static_cast<double>(profiles.size());
-  fit.rms_grey = std::sqrt(2.0 * cost / static_cast<double>(samples.size() * offsets.size()));
+  fit.rms_grey = std::sqrt(2.0 * cost / static_cast<double>(profiles.size() * offsets.size()));
   return fit;
 }
 

@@ -27,6 +27,16 @@
 // the same problem (equal or lower, within 1e-6 relative; lines within 1e-4
 // px), in half of the detector's former time. ProfileCost's analytic
 // derivatives are checked against automatic differentiation.
+// Profile consistency: a profile whose step is another edge (a floor edge
+// along the outline 1-3 px outside it, a shadow's) is explained about as well
+// as any by the joint fit, whose line moves to do so, so its misfit does not
+// give it away; its own edge does. Each profile's offset eps_k from the joint
+// line is fitted to it alone (with its four linear unknowns; angle and blur the
+// joint ones), Var eps_k = sigma_k^2 [(J^T J)^-1]_00, scaled by the robust
+// scatter (1.4826 MAD) of eps_k / sd_k when that exceeds 1; the profiles more
+// than `profile_consistency_sd` sd off a robust (Tukey IRLS) line through the
+// eps_k are left out and the joint fit redone, up to
+// `profile_consistency_rounds` times.
 #pragma once
 
 #include <functional>
@@ -45,6 +55,12 @@ struct StepFitOptions {
   double profile_spacing_px = 2.0;  // 1 px: 3x slower, no more accurate on the default run
   double huber_scale = 4.0;   // grey levels
   double initial_blur_px = 0.8;
+  // Profiles whose own edge lies more than this many standard deviations off the robust line through the
+  // others' are left out and the line refitted, up to `profile_consistency_rounds` times (0, the default: all
+  // kept; `sgcal detect --profile-consistency 2.5`: on the default scene's seeds 1-9 ml's dX is 16 % lower on
+  // average, but on the generalisation suite no better, and detection takes 1.9x as long; docs/vision.md).
+  double profile_consistency_sd = 0.0;
+  int profile_consistency_rounds = 3;
 };
 
 struct StepFit {
@@ -53,6 +69,7 @@ struct StepFit {
   double rms_grey = 0.0;
   double jump_grey = 0.0;  // mean |2 a_k|: the step's height across the edge
   int profiles = 0;
+  int rejected_profiles = 0;  // left out as inconsistent with the others
 };
 
 // The error function as the step fit's model evaluates it: tabulated (cubic Hermite, nodes 1/256 apart),

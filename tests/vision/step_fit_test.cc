@@ -160,6 +160,75 @@ TEST(StepFitTest, NoisyEdgeWithClutterStaysOnTheLine) {
   EXPECT_LT(worst_shift, 0.5 * worst_shift_ls);
 }
 
+// Seeded noisy edges (0.5 grey level rms) of a leg (100 grey levels) on a dark
+// background (60), where over 35 % of the stretch the background next to the
+// outline is a strip nearly as bright as the leg (96), ending at a second edge
+// 1.2-2.2 px outside the outline and slightly tilted against it: the checker
+// floor beside the default run's worst outlines (docs/vision.md). The joint
+// fit alone lets the strip's edge pull the line (measured 0.140 px at worst
+// from the truth); with the profile-consistency step (sd 2.5) most of
+// those profiles are left out and the pull is under a third of that (measured
+// 0.046 px; the same edges without the strip: 0.016 px). Each image is also
+// drawn without the strip (the same noise) for that reference.
+TEST(StepFitTest, AParallelEdgeBesideTheOutlineIsLeftOut) {
+  double worst = 0.0, worst_without = 0.0, worst_reference = 0.0, worst_truth = 0.0, worst_truth_without = 0.0;
+  int rejected = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed, 91);
+    const double angle = rng.Uniform(-0.6, 0.6), sigma = rng.Uniform(0.6, 1.2);
+    const double gap = rng.Uniform(1.2, 2.2), tilt = rng.Uniform(-0.02, 0.02), from = rng.Uniform(-45.0, 10.0);
+    const Vec2 c(100.0 + rng.Uniform(-0.5, 0.5), 80.0 + rng.Uniform(-0.5, 0.5));
+    const Vec2 n(std::cos(angle), std::sin(angle)), t(-n.y(), n.x());
+    const Eigen::Vector3d truth(n.x(), n.y(), -n.dot(c));
+    cv::Mat img(160, 200, CV_32F), clean(160, 200, CV_32F);
+    for (int v = 0; v < img.rows; ++v)
+      for (int u = 0; u < img.cols; ++u) {
+        const Vec2 p(u, v);
+        const double x = n.dot(p - c), tau = t.dot(p - c), noise = 0.5 * rng.Normal();
+        auto Phi = [&](double z) { return 0.5 * (1.0 + std::erf(z / (M_SQRT2 * sigma))); };
+        double value = 60.0 + 40.0 * Phi(x);
+        clean.at<float>(v, u) = static_cast<float>(value + noise);
+        if (tau >= from && tau <= from + 35.0) {
+          const double x2 = -gap + tilt * (tau - from);  // the strip's far edge
+          value = 60.0 + 36.0 * Phi(x - x2) + 4.0 * Phi(x);
+        }
+        img.at<float>(v, u) = static_cast<float>(value + noise);
+      }
+    const double a2 = angle + 0.01;
+    const Vec2 n2(std::cos(a2), std::sin(a2));
+    const Eigen::Vector3d start(n2.x(), n2.y(), -n2.dot(c + Vec2(0.3, 0.0)));
+    const StepFitOptions all_kept;  // the default
+    StepFitOptions consistent;
+    consistent.profile_consistency_sd = 2.5;
+    const auto fit = RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, consistent);
+    const auto fit_all = RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, all_kept);
+    const auto reference = RefineLineByStepFit(clean, start, c - 50.0 * t, c + 50.0 * t, all_kept);
+    ASSERT_TRUE(fit.has_value() && fit_all.has_value() && reference.has_value()) << "seed " << seed;
+    EXPECT_EQ(fit_all->rejected_profiles, 0);
+    rejected += fit->rejected_profiles;
+    for (const double s : {-40.0, 0.0, 40.0}) {  // signed distance of the fitted lines from the truth
+      auto distance = [&](const Eigen::Vector3d& l) {
+        const Vec2 m(l.x(), l.y());
+        const Vec2 q = c + s * t - (m.dot(c + s * t) + l.z()) * m;
+        return truth.x() * q.x() + truth.y() * q.y() + truth.z();
+      };
+      const double d_ref = distance(reference->line);
+      worst_reference = std::max(worst_reference, std::abs(d_ref));
+      worst = std::max(worst, std::abs(distance(fit->line) - d_ref));
+      worst_without = std::max(worst_without, std::abs(distance(fit_all->line) - d_ref));
+      EXPECT_LT(std::abs(distance(fit->line)), 0.06) << "seed " << seed << " at " << s;
+      worst_truth = std::max(worst_truth, std::abs(distance(fit->line)));
+      worst_truth_without = std::max(worst_truth_without, std::abs(distance(fit_all->line)));
+    }
+  }
+  std::printf("[ figures  ] step fit, 6 noisy edges with a parallel edge 1.2-2.2 px outside over 35 %% of the stretch: "
+              "at most %.4f px from the truth (%d profiles left out), %.4f px with every profile kept; %.4f and %.4f px "
+              "from the same edge's fit without the strip (itself %.4f px from the truth)\n", worst_truth, rejected,
+              worst_truth_without, worst, worst_without, worst_reference);
+  EXPECT_LT(worst_truth, worst_truth_without / 2.5);
+  EXPECT_LT(worst, worst_without / 2.0);
+}
+
 // The square-root ramp on the leg's side (inside = +-1): the value at the edge
 // is E[sqrt(max(-T, 0))] = 2^(-1/4) Gamma(3/4) / sqrt(2 pi) for a unit blur,
 // elsewhere E[sqrt(max(x - T, 0))] by quadrature, and the analytic Jacobians
