@@ -228,17 +228,18 @@ double SolveJoint(const std::vector<const ProfileCost*>& costs, size_t N, double
 // Each profile's own edge: its offset eps_k from the joint line (e_k = delta + tau_k tan(phi) + eps_k) and its
 // four linear unknowns fitted to that profile alone (the joint angle and blur), by Levenberg-Marquardt from the
 // joint solution; Var eps_k = sigma_k^2 [(J^T J)^-1]_00, sigma_k^2 the profile's residual variance (at least the
-// median profile's). A robust line through the eps_k (Tukey IRLS on eps_k / sd_k, from the joint line) keeps
-// the profiles within `threshold` sd of it: one whose step is another edge (a floor edge along the
-// outline, a shadow) sits far off the others, though the joint fit explains its intensities about as well
-// as any (its line moves to do so). Returns the profiles to keep.
-std::vector<char> ConsistentProfiles(const std::vector<const ProfileCost*>& costs, size_t N,
-                                     const std::vector<double>& taus, const double* line, const double* blur,
-                                     const std::vector<std::array<double, 4>>& profiles, double half_width,
-                                     double threshold) {
+// median profile's). `e` is the edge's offset along n0 (delta + tau tan(phi) + eps), so that it can be taken
+// about any later line; usable false: its fit failed or left the profile (then it is left out).
+struct ProfileEdge {
+  double e = 0.0, var = HUGE_VAL;
+  bool usable = true;
+};
+std::vector<ProfileEdge> ProfileEdges(const std::vector<const ProfileCost*>& costs, size_t N,
+                                      const std::vector<double>& taus, const double* line, const double* blur,
+                                      const std::vector<std::array<double, 4>>& profiles, double half_width) {
   const size_t K = costs.size();
   std::vector<double> eps(K, 0.0), h00(K, HUGE_VAL), s2(K, HUGE_VAL);
-  std::vector<char> keep(K, 1);
+  std::vector<ProfileEdge> edges(K);
   std::vector<double> r(N), J0(2 * N), J1(N), J2(4 * N);
   for (size_t k = 0; k < K; ++k) {
     double e = 0.0;
@@ -283,7 +284,7 @@ std::vector<char> ConsistentProfiles(const std::vector<const ProfileCost*>& cost
       if (!stepped) break;
     }
     if (!std::isfinite(c) || std::abs(line[0] + e) > half_width || std::abs(e) > half_width) {
-      keep[k] = 0;
+      edges[k].usable = false;
       continue;
     }
     const Eigen::Matrix<double, 5, 5> Hinv = H.inverse();
@@ -293,12 +294,30 @@ std::vector<char> ConsistentProfiles(const std::vector<const ProfileCost*>& cost
   std::vector<double> finite;
   for (size_t k = 0; k < K; ++k)
     if (std::isfinite(s2[k])) finite.push_back(s2[k]);
-  if (finite.size() < 3) return keep;
+  if (finite.size() < 3) return edges;
   std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2), finite.end());
   const double s2_floor = finite[finite.size() / 2];
-  std::vector<double> var(K, HUGE_VAL);
-  for (size_t k = 0; k < K; ++k)
-    if (std::isfinite(h00[k])) var[k] = std::max(s2[k], s2_floor) * h00[k];
+  for (size_t k = 0; k < K; ++k) {
+    edges[k].e = line[0] + taus[k] * std::tan(line[1]) + eps[k];
+    if (std::isfinite(h00[k])) edges[k].var = std::max(s2[k], s2_floor) * h00[k];
+  }
+  return edges;
+}
+
+// A robust line through the profiles' edges (Tukey IRLS on eps_k / sd_k, eps_k about the current joint line,
+// from it) keeps the profiles within `threshold` sd of it: one whose step is another edge (a floor edge along
+// the outline, a shadow) sits far off the others, though the joint fit explains its intensities about as well as
+// any (its line moves to do so). Returns the profiles to keep.
+std::vector<char> ConsistentProfiles(const std::vector<ProfileEdge>& edges, const std::vector<double>& taus,
+                                     const double* line, double threshold) {
+  const size_t K = edges.size();
+  std::vector<char> keep(K, 1);
+  std::vector<double> eps(K), var(K);
+  for (size_t k = 0; k < K; ++k) {
+    keep[k] = edges[k].usable;
+    eps[k] = edges[k].e - line[0] - taus[k] * std::tan(line[1]);
+    var[k] = edges[k].var;
+  }
   // The profiles' edges scatter more than their own residuals say (neighbouring samples share pixels, the
   // shading varies from profile to profile): their sd scaled by the robust scatter (1.4826 MAD) of eps_k / sd_k
   // about the joint line, when above 1.
@@ -340,6 +359,7 @@ std::vector<char> ConsistentProfiles(const std::vector<const ProfileCost*>& cost
 }
 
 }  // namespace
+
 double StepFitErf(double x) { return TabulatedErf(x); }
 
 ProfileCost::ProfileCost(std::vector<double> offsets_px, std::vector<double> intensities, double tau_px, int inside)
@@ -470,22 +490,28 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   int rejected = 0;
   // Profiles inconsistent with the others left out and the line refitted, while some are (at most
   // `profile_consistency_rounds` times, keeping at least 10 and half of them); a refit that fails keeps the last.
-  for (int round = 0; round < o.profile_consistency_rounds && o.profile_consistency_sd > 0.0 && std::isfinite(cost);
-       ++round) {
-    const std::vector<char> keep =
-        ConsistentProfiles(costs, N, taus, line, blur, profiles, o.half_width_px, o.profile_consistency_sd);
+  // The profiles' own edges are fitted once, at the first joint line (a refit moves the line by a fraction of a
+  // pixel, which changes them by as much to first order: they are taken about each new line).
+  std::vector<ProfileEdge> edges;
+  if (o.profile_consistency_sd > 0.0 && o.profile_consistency_rounds > 0 && std::isfinite(cost))
+    edges = ProfileEdges(costs, N, taus, line, blur, profiles, o.half_width_px);
+  for (int round = 0; round < o.profile_consistency_rounds && !edges.empty() && std::isfinite(cost); ++round) {
+    const std::vector<char> keep = ConsistentProfiles(edges, taus, line, o.profile_consistency_sd);
     std::vector<const ProfileCost*> kept_costs;
     std::vector<std::array<double, 4>> kept_profiles;
     std::vector<double> kept_taus;
+    std::vector<ProfileEdge> kept_edges;
     for (size_t k = 0; k < keep.size(); ++k)
-      if (keep[k]) kept_costs.push_back(costs[k]), kept_profiles.push_back(profiles[k]), kept_taus.push_back(taus[k]);
+      if (keep[k])
+        kept_costs.push_back(costs[k]), kept_profiles.push_back(profiles[k]), kept_taus.push_back(taus[k]),
+            kept_edges.push_back(edges[k]);
     const size_t out = costs.size() - kept_costs.size();
     if (out == 0 || kept_costs.size() < 10 || 2 * kept_costs.size() < samples.size()) break;
     double kept_line[2] = {line[0], line[1]}, kept_blur[1] = {blur[0]};
     const double kept_cost = SolveJoint(kept_costs, N, o.huber_scale, span, kept_line, kept_blur, &kept_profiles);
     if (!std::isfinite(kept_cost) || !std::isfinite(kept_line[0]) || std::abs(kept_line[0]) > o.half_width_px) break;
     cost = kept_cost, line[0] = kept_line[0], line[1] = kept_line[1], blur[0] = kept_blur[0];
-    costs.swap(kept_costs), profiles.swap(kept_profiles), taus.swap(kept_taus);
+    costs.swap(kept_costs), profiles.swap(kept_profiles), taus.swap(kept_taus), edges.swap(kept_edges);
     rejected += static_cast<int>(out);
   }
   if (!std::isfinite(cost) || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px) return std::nullopt;

@@ -36,7 +36,8 @@
 // scatter (1.4826 MAD) of eps_k / sd_k when that exceeds 1; the profiles more
 // than `profile_consistency_sd` sd off a robust (Tukey IRLS) line through the
 // eps_k are left out and the joint fit redone, up to
-// `profile_consistency_rounds` times.
+// `profile_consistency_rounds` times (the eps_k fitted once, then taken
+// about each refitted line).
 #pragma once
 
 #include <functional>
@@ -57,7 +58,7 @@ struct StepFitOptions {
   double initial_blur_px = 0.8;
   // Profiles whose own edge lies more than this many standard deviations off the robust line through the
   // others' are left out and the line refitted, up to `profile_consistency_rounds` times (0, the default: all
-  // kept; `sgcal detect --profile-consistency 2.5`: on the default scene's seeds 1-9 ml's dX is 16 % lower on
+  // kept; `sgcal detect --profile-consistency 2.5`: on the default scene's seeds 1-9 ml's dX is 15 % lower on
   // average, but on the generalisation suite no better, and detection takes 1.9x as long; docs/vision.md).
   double profile_consistency_sd = 0.0;
   int profile_consistency_rounds = 3;
