@@ -225,6 +225,13 @@ double SolveJoint(const std::vector<const ProfileCost*>& costs, size_t N, double
   return cost;
 }
 
+// The element at index size / 2 once sorted (reorders `v`, which must not be empty).
+double UpperMedian(std::vector<double>* v) {
+  const auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
+  std::nth_element(v->begin(), mid, v->end());
+  return *mid;
+}
+
 // Each profile's own edge: its offset eps_k from the joint line (e_k = delta + tau_k tan(phi) + eps_k) and its
 // four linear unknowns fitted to that profile alone (the joint angle and blur), by Levenberg-Marquardt from the
 // joint solution; Var eps_k = sigma_k^2 [(J^T J)^-1]_00, sigma_k^2 the profile's residual variance (at least the
@@ -238,10 +245,12 @@ std::vector<ProfileEdge> ProfileEdges(const std::vector<const ProfileCost*>& cos
                                       const std::vector<double>& taus, const double* line, const double* blur,
                                       const std::vector<std::array<double, 4>>& profiles, double half_width) {
   const size_t K = costs.size();
-  std::vector<double> eps(K, 0.0), h00(K, HUGE_VAL), s2(K, HUGE_VAL);
+  std::vector<double> h00(K, HUGE_VAL), s2(K, HUGE_VAL);
   std::vector<ProfileEdge> edges(K);
   std::vector<double> r(N), J0(2 * N), J1(N), J2(4 * N);
   for (size_t k = 0; k < K; ++k) {
+    const double on_line = line[0] + taus[k] * std::tan(line[1]);
+    edges[k].e = on_line;
     double e = 0.0;
     std::array<double, 4> p = profiles[k];
     auto eval = [&](double e_try, const std::array<double, 4>& p_try, bool jac) {
@@ -255,7 +264,8 @@ std::vector<ProfileEdge> ProfileEdges(const std::vector<const ProfileCost*>& cos
     };
     double c = eval(e, p, true), lambda = 1e-3;
     Eigen::Matrix<double, 5, 5> H;
-    for (int it = 0; it < 20 && std::isfinite(c); ++it) {
+    bool converged = false;
+    for (int it = 0; it < 20 && !converged && std::isfinite(c); ++it) {
       H.setZero();
       Eigen::Matrix<double, 5, 1> g = Eigen::Matrix<double, 5, 1>::Zero();
       for (size_t j = 0; j < N; ++j) {
@@ -271,12 +281,13 @@ std::vector<ProfileEdge> ProfileEdges(const std::vector<const ProfileCost*>& cos
         if (!dx.allFinite()) break;
         std::array<double, 4> pt = p;
         for (int i = 0; i < 4; ++i) pt[static_cast<size_t>(i)] += dx[i + 1];
-        const double ct = eval(e + dx[0], pt, false);
+        // With the Jacobian: an accepted trial's is the next iteration's (H and g are already built).
+        const double ct = eval(e + dx[0], pt, true);
         if (ct < c) {
-          e += dx[0], p = pt, c = eval(e, p, true);  // again with the Jacobian at the new point
+          e += dx[0], p = pt, c = ct;
           lambda = std::max(lambda / 3.0, 1e-9);
           stepped = true;
-          if (std::abs(dx[0]) < 1e-5) it = 1000;
+          converged = std::abs(dx[0]) < 1e-5;
         } else {
           lambda *= 4.0;
         }
@@ -289,18 +300,15 @@ std::vector<ProfileEdge> ProfileEdges(const std::vector<const ProfileCost*>& cos
     }
     const Eigen::Matrix<double, 5, 5> Hinv = H.inverse();
     if (!Hinv.allFinite() || !(Hinv(0, 0) > 0.0)) continue;  // no information on its edge: kept, weightless
-    eps[k] = e, h00[k] = Hinv(0, 0), s2[k] = c / static_cast<double>(N - 5);
+    edges[k].e = on_line + e, h00[k] = Hinv(0, 0), s2[k] = c / static_cast<double>(N - 5);
   }
   std::vector<double> finite;
   for (size_t k = 0; k < K; ++k)
     if (std::isfinite(s2[k])) finite.push_back(s2[k]);
   if (finite.size() < 3) return edges;
-  std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(finite.size() / 2), finite.end());
-  const double s2_floor = finite[finite.size() / 2];
-  for (size_t k = 0; k < K; ++k) {
-    edges[k].e = line[0] + taus[k] * std::tan(line[1]) + eps[k];
+  const double s2_floor = UpperMedian(&finite);
+  for (size_t k = 0; k < K; ++k)
     if (std::isfinite(h00[k])) edges[k].var = std::max(s2[k], s2_floor) * h00[k];
-  }
   return edges;
 }
 
@@ -326,8 +334,7 @@ std::vector<char> ConsistentProfiles(const std::vector<ProfileEdge>& edges, cons
     for (size_t k = 0; k < K; ++k)
       if (keep[k] && std::isfinite(var[k])) z.push_back(std::abs(eps[k]) / std::sqrt(var[k]));
     if (z.size() < 3) return keep;
-    std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());
-    const double scale = std::max(1.0, 1.4826 * z[z.size() / 2]);
+    const double scale = std::max(1.0, 1.4826 * UpperMedian(&z));
     for (double& x : var) x *= scale * scale;
   }
   // Tukey IRLS for eps = u + v tau, from the joint line (u = v = 0).

@@ -59,7 +59,7 @@ struct StepFitOptions {
   // Profiles whose own edge lies more than this many standard deviations off the robust line through the
   // others' are left out and the line refitted, up to `profile_consistency_rounds` times (0, the default: all
   // kept; `sgcal detect --profile-consistency 2.5`: on the default scene's seeds 1-9 ml's dX is 15 % lower on
-  // average, but on the generalisation suite no better, and detection takes 1.9x as long; docs/vision.md).
+  // average, but on the generalisation suite no better, and detection takes 1.5-1.9x as long; docs/vision.md).
   double profile_consistency_sd = 0.0;
   int profile_consistency_rounds = 3;
 };
