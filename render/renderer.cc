@@ -191,7 +191,7 @@ std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int m) {
 struct Renderer::Gl {
   GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
   GLuint mesh_depth = 0;  // the meshes' depth alone (kSceneVertex, no colour): the depth pre-pass
-  GLuint band_depth = 0, band_accumulate = 0;  // over the edge band's tiles (kTileVertex)
+  GLuint band_depth = 0;  // over the edge band's tiles (kTileVertex)
   GLuint cylinder_tiles[2] = {};  // [mode]: the cylinders' shader over the edge band's tiles (kTileVertex)
   GLuint vao = 0, vbo = 0, shadow_vao = 0, shadow_vbo = 0, empty_vao = 0;
   int width = 0, height = 0;
@@ -220,7 +220,6 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
   gl_->mesh_depth = Link(gl, shaders::kSceneVertex, {shaders::kEmptyFragment});
   gl_->accumulate = Link(gl, shaders::kFullscreenVertex, {shaders::kAccumulateFragment});
   gl_->band_depth = Link(gl, shaders::kTileVertex, {shaders::kBandDepthFragment});
-  gl_->band_accumulate = Link(gl, shaders::kTileVertex, {shaders::kAccumulateFragment});
   gl.UseProgram(gl_->band_depth);  // the edge band's mask on its own unit (a sampler2D must not share the shadows')
   gl.Uniform1i(gl.GetUniformLocation(gl_->band_depth, "u_band_mask"), kMaxLights + 1);
   gl.GenVertexArrays(1, &gl_->empty_vao);
@@ -274,6 +273,8 @@ struct Renderer::Frame {
   int band_mesh_first = 0, band_mesh_count = 0;
   int reversed_mesh_first = 0;  // the meshes' triangles in reverse order (mesh_vertex_count vertices)
   int band_tiles_first = 0, band_tiles_count = 0;  // quads over all the band's tiles
+  int band_box[4] = {0, 0, -1, -1};  // the band's bounding box in GL window pixels (x0, y0, width, height)
+  std::vector<float> band_sum;       // the band passes' weighted sum over that box (rows from the bottom)
   std::vector<std::pair<int, int>> band_cylinders;
   std::vector<size_t> far_to_near;           // the cylinders in drawing order
   std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
@@ -617,7 +618,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
 }
 
 // The supersampling (or MSAA) passes, each added into the accumulation buffer with weight 1 / passes.
-unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
+unsigned Renderer::AccumulatePasses(Frame& f, int samples) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const bool msaa = options_.msaa_samples > 1;
@@ -626,13 +627,16 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
   // One point-sampled pass (exact coverage included) is read from the pass target itself: accumulating
   // it with weight 1 would only copy it (0 + 1 x v = v in float).
   const bool single = !msaa && offsets.size() == 1;
-  if (!single) {
+  if (f.band) {
+    f.band_sum.assign(static_cast<size_t>(f.band_box[2]) * static_cast<size_t>(f.band_box[3]), 0.0f);
+  } else if (!single) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
     gl.Viewport(0, 0, f.W, f.H);
     gl.ClearColor(0, 0, 0, 0);
     gl.Clear(GL_COLOR_BUFFER_BIT);
   }
   const float weight = 1.0f / static_cast<float>(offsets.size());
+  std::vector<float> pass;  // the band's passes, one at a time
   for (size_t s = 0; s < offsets.size(); ++s) {
     gl.BindFramebuffer(GL_FRAMEBUFFER, msaa ? g.ms_fbo : g.pass_fbo);
     gl.Viewport(0, 0, f.W, f.H);
@@ -677,24 +681,31 @@ unsigned Renderer::AccumulatePasses(const Frame& f, int samples) {
       gl.BlitFramebuffer(0, 0, f.W, f.H, 0, 0, f.W, f.H, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     if (single) break;
+    if (f.band) {
+      // The band's passes are summed here, over their box: the same float operations as the blending
+      // below (weight x value, then added: the same floats, bit for bit), without drawing the band's many
+      // small quads once more.
+      pass.resize(f.band_sum.size());
+      gl.BindFramebuffer(GL_FRAMEBUFFER, g.pass_fbo);
+      gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+      gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+      gl.ReadPixels(f.band_box[0], f.band_box[1], f.band_box[2], f.band_box[3], GL_RED, GL_FLOAT, pass.data());
+      for (size_t i = 0; i < pass.size(); ++i) f.band_sum[i] += weight * pass[i];
+      continue;
+    }
     // Add this pass into the accumulation buffer.
     gl.BindFramebuffer(GL_FRAMEBUFFER, g.accum_fbo);
     gl.Disable(GL_DEPTH_TEST);
     gl.Enable(GL_BLEND);
     gl.BlendFunc(GL_ONE, GL_ONE);
-    const GLuint accumulate = f.band ? g.band_accumulate : g.accumulate;  // the band's: over its tiles alone
+    const GLuint accumulate = g.accumulate;
     gl.UseProgram(accumulate);
     gl.ActiveTexture(GL_TEXTURE0 + kMaxLights);
     gl.BindTexture(GL_TEXTURE_2D, g.pass_color);
     gl.Uniform1i(gl.GetUniformLocation(accumulate, "u_pass"), kMaxLights);
     gl.Uniform1f(gl.GetUniformLocation(accumulate, "u_weight"), weight);
-    if (f.band) {
-      gl.BindVertexArray(g.vao);
-      gl.DrawArrays(GL_TRIANGLES, f.band_tiles_first, f.band_tiles_count);
-    } else {
-      gl.BindVertexArray(g.empty_vao);
-      gl.DrawArrays(GL_TRIANGLES, 0, 3);
-    }
+    gl.BindVertexArray(g.empty_vao);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }
   gl.Disable(GL_BLEND);
   return single ? g.pass_fbo : g.accum_fbo;
@@ -856,18 +867,15 @@ void Renderer::EdgeBandPasses(Frame& f, RenderedImage* out) {
   f.band = true;
   SetSharedUniforms(f);
   gl.Enable(GL_SCISSOR_TEST);
-  gl.Scissor(box[0], H - 1 - box[3], box[2] - box[0] + 1, box[3] - box[1] + 1);  // GL rows count from the bottom
-  const unsigned fbo = AccumulatePasses(f, options_.edge_samples);
+  const int bw = box[2] - box[0] + 1, bh = box[3] - box[1] + 1, gl_row0 = H - 1 - box[3];
+  f.band_box[0] = box[0], f.band_box[1] = gl_row0, f.band_box[2] = bw, f.band_box[3] = bh;
+  gl.Scissor(box[0], gl_row0, bw, bh);  // GL rows count from the bottom
+  AccumulatePasses(f, options_.edge_samples);
   gl.Disable(GL_SCISSOR_TEST);
   f.analytic = true;
   f.band = false;
-  // Only the scissored box was drawn: read it alone, and put its band pixels into the image.
-  const int bw = box[2] - box[0] + 1, bh = box[3] - box[1] + 1, gl_row0 = H - 1 - box[3];
-  std::vector<float> buffer(static_cast<size_t>(bw) * static_cast<size_t>(bh));
-  gl.BindFramebuffer(GL_FRAMEBUFFER, fbo);
-  gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  gl.ReadPixels(box[0], gl_row0, bw, bh, GL_RED, GL_FLOAT, buffer.data());
+  // Only the scissored box was drawn: put its band pixels into the image.
+  const std::vector<float>& buffer = f.band_sum;
   const size_t row = static_cast<size_t>(W);
   for (int r = 0; r < bh; ++r) {  // GL row gl_row0 + r is the image's row H - 1 - (gl_row0 + r)
     const size_t gl_r = static_cast<size_t>(gl_row0 + r), v = static_cast<size_t>(H - 1 - (gl_row0 + r));
