@@ -213,8 +213,8 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
     gl_->cylinder[m] =
         Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
     if (m < 2)
-      gl_->cylinder_tiles[m] =
-          Link(gl, shaders::kTileVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
+      gl_->cylinder_tiles[m] = Link(gl, shaders::kTileVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 0\n",
+                                                               shaders::kFragmentCommon, shaders::kCylinderFragment});
   }
   gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
   gl_->mesh_depth = Link(gl, shaders::kSceneVertex, {shaders::kEmptyFragment});

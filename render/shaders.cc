@@ -208,7 +208,11 @@ uniform vec4 u_intrinsics;
 uniform float u_image_height;
 uniform mat4 u_projection;
 uniform vec3 u_t_base_camera;
+#ifdef SGCAL_ANALYTIC
+const int u_analytic = SGCAL_ANALYTIC;  // a program for one kind of pass: llvmpipe runs both sides of a branch
+#else
 uniform int u_analytic;
+#endif
 uniform vec3 u_line1;
 uniform vec3 u_line2;
 
