@@ -190,6 +190,8 @@ std::vector<Eigen::Vector2d> MsaaPassOffsets(int passes, int m) {
 
 struct Renderer::Gl {
   GLuint mesh[3] = {}, cylinder[3] = {}, shadow = 0, accumulate = 0;  // [mode]: flat, photoreal, info
+  // [mode]: the cylinders' shader with exact coverage (the one pass); cylinder[mode] is point-sampled.
+  GLuint cylinder_exact[2] = {};
   GLuint mesh_depth = 0;  // the meshes' depth alone (kSceneVertex, no colour): the depth pre-pass
   GLuint band_depth = 0;  // over the edge band's tiles (kTileVertex)
   GLuint cylinder_tiles[2] = {};  // [mode]: the cylinders' shader over the edge band's tiles (kTileVertex)
@@ -210,8 +212,15 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
                                        "#version 450 core\n#define SGCAL_MODE 2\n"};
   for (int m = 0; m < 3; ++m) {
     gl_->mesh[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kMeshFragment});
-    gl_->cylinder[m] =
-        Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kCylinderFragment});
+    // Each kind of pass its own cylinder program (SGCAL_ANALYTIC a constant, not a uniform): llvmpipe runs
+    // both sides of a branch, so a program for both would run the exact coverage's block, masked, in the
+    // point-sampled passes, and theirs in the one pass.
+    gl_->cylinder[m] = Link(gl, shaders::kSceneVertex,
+                            {mode_headers[m], m < 2 ? "#define SGCAL_ANALYTIC 0\n" : "", shaders::kFragmentCommon,
+                             shaders::kCylinderFragment});
+    if (m < 2)
+      gl_->cylinder_exact[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 1\n",
+                                                                shaders::kFragmentCommon, shaders::kCylinderFragment});
     if (m < 2)
       gl_->cylinder_tiles[m] = Link(gl, shaders::kTileVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 0\n",
                                                                shaders::kFragmentCommon, shaders::kCylinderFragment});
@@ -462,7 +471,8 @@ void Renderer::SetSharedUniforms(const Frame& f) {
   const GlFunctions& gl = context_->gl();
   Gl& g = *gl_;
   const Eigen::Matrix3f R_base_camera = f.camera.T_base_camera.linear().cast<float>();
-  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_tiles[f.mode], g.mesh[2], g.cylinder[2]}) {
+  for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_exact[f.mode], g.cylinder_tiles[f.mode],
+                               g.mesh[2], g.cylinder[2]}) {
     gl.UseProgram(program);
     gl.Uniform1fv(gl.GetUniformLocation(program, "u_flat_value"), kNumMaterialSlots, kFlatValues);
     float base_color[3 * kNumMaterialSlots], metallic[kNumMaterialSlots], roughness[kNumMaterialSlots];
@@ -559,11 +569,14 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
   };
   const bool meshes_first = f.analytic || m == 2;  // (the depth and masks pass: as it always was)
   if (meshes_first) draw_meshes();
-  const GLuint cyl = f.band ? g.cylinder_tiles[m] : g.cylinder[m];
-  gl.UseProgram(cyl);
-  SetMatrix(gl, cyl, "u_projection", P);
-  gl.Uniform4f(gl.GetUniformLocation(cyl, "u_intrinsics"), static_cast<float>(f.k.fx), static_cast<float>(f.k.fy),
-               static_cast<float>(cx), static_cast<float>(cy));
+  const GLuint point_sampled = f.band ? g.cylinder_tiles[m] : g.cylinder[m];
+  const GLuint exact = m < 2 ? g.cylinder_exact[m] : point_sampled;
+  for (const GLuint program : {point_sampled, exact}) {
+    gl.UseProgram(program);
+    SetMatrix(gl, program, "u_projection", P);
+    gl.Uniform4f(gl.GetUniformLocation(program, "u_intrinsics"), static_cast<float>(f.k.fx),
+                 static_cast<float>(f.k.fy), static_cast<float>(cx), static_cast<float>(cy));
+  }
   // One shader invocation per MSAA sample on the legs: each sample casts its own ray.
   gl.Enable(GL_SAMPLE_SHADING);
   gl.MinSampleShading(1.0f);
@@ -576,7 +589,8 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
     // end behind it) the cylinder is point-sampled.
     const std::optional<LegImage> image =
         f.analytic && m != 2 ? ProjectLeg(f.k, c.start_camera, c.u_camera, c.radius_m, 0.0, c.length_m) : std::nullopt;
-    gl.Uniform1i(gl.GetUniformLocation(cyl, "u_analytic"), image ? 1 : 0);
+    const GLuint cyl = image ? exact : point_sampled;
+    gl.UseProgram(cyl);
     if (image) {
       gl.Enable(GL_BLEND);
       for (size_t i = 0; i < 2; ++i) {
@@ -657,7 +671,7 @@ unsigned Renderer::AccumulatePasses(Frame& f, int samples) {
     }
     if (!f.flat && !f.analytic) {
       // Supersampling: this pass's point on each area light (stratified like the pixel samples).
-      for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_tiles[f.mode]}) {
+      for (const GLuint program : {g.mesh[f.mode], g.cylinder[f.mode], g.cylinder_exact[f.mode], g.cylinder_tiles[f.mode]}) {
         gl.UseProgram(program);
         for (size_t i = 0; i < f.lights.size(); ++i) {
           Vec3 p = f.lights[i]->position_in_base;

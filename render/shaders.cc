@@ -309,6 +309,11 @@ void main() {
     vec3 l = d1 < d2 ? u_line1 : u_line2;
     float dl = min(d1, d2);
     float value = 0.0;
+    // The point shaded when the pixel's value is one point's (ShadePoint called once, after the branches:
+    // llvmpipe runs both sides of a branch).
+    vec3 P1 = P, n1 = n;
+    float s1 = s_hit;
+    bool one_point = true;
     if (dl < 2.5) {
       // Near an outline the shading changes fast across it (the normal turns as sqrt of the distance
       // to the silhouette): its mean over the covered part of the pixel, by midpoint quadrature in the
@@ -352,14 +357,15 @@ void main() {
         float c = clamp(sqrt(coverage / max(r_px, 1.0)), 0.02, 1.0);
         vec3 ng = sqrt(1.0 - c * c) * side + c * toward;
         P = A + sc * u + u_cyl_radius * ng;
-        value = ShadePoint(P, ng, sc);
+        P1 = P, n1 = ng, s1 = sc;
       } else {
         value = sum / weight;
+        one_point = false;
       }
     } else {
       if (t >= 1e30) discard;
-      value = ShadePoint(P, n, s_hit);
     }
+    if (one_point) value = ShadePoint(P1, n1, s1);
     vec4 clip = u_projection * vec4(P, 1.0);
     gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
     o_out = vec4(vec3(value), coverage);  // blended over what lies behind (the renderer draws far to near)
