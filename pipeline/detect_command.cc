@@ -66,7 +66,7 @@ void RunDetect(const DetectArgs& a) {
   if (overlays) overlays->Commit();
   std::printf("%s: %s\n", a.out.c_str(), s.BriefReport().c_str());
   if (!a.truth_report.empty()) {
-    const DetectionTruthSummary t = EvaluateDetectionAgainstTruth(dataset, LoadObservations(a.out));
+    const DetectionTruthSummary t = EvaluateDetectionAgainstTruth(dataset, LoadObservations(a.out), a.threads);
     const nlohmann::json j = {{"format", "sgcal-detection-truth"}, {"version", 1}, {"dataset", a.dataset},
                               {"observations", a.out}, {"detector", a.detector}, {"detection_truth", t.ToJson()}};
     WriteTextFileAtomic(a.truth_report, j.dump(2) + "\n");

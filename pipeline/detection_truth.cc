@@ -1,6 +1,9 @@
 #include "pipeline/detection_truth.h"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <vector>
 
@@ -66,21 +69,27 @@ std::string DetectionTruthSummary::BriefReport() const {
                      offset_samples, sigma_offset_rms_px, sigma_offset_median_px);
 }
 
-DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set) {
-  DetectionTruthSummary s;
-  std::map<std::string, const DatasetEntry*> entries;
-  for (const DatasetEntry& e : dataset.frames) entries[e.id] = &e;
-  std::vector<double> offsets;
-  double offset2 = 0.0, outward_sum = 0.0, sigma2 = 0.0;
-  std::vector<double> sigmas;  // the detector's sigma_offset_px of the line each offset sample measures
-  for (const FrameObservation& f : set.frames) {
-    const auto it = entries.find(f.id);
-    if (it == entries.end() || !it->second->frame_is_truth) continue;
-    const std::string truth_path = dataset.Path(it->second->frame);
-    const json t = ReadJsonFile(truth_path, "sgcal-truth");
-    JsonReader r{truth_path};
-    std::map<int, TruthLeg> truth;
-    try {
+namespace {
+
+// One frame's share, kept in the frame's order so that the sums come out as one sequential pass would
+// add them (the same bits at any thread count).
+struct FramePart {
+  bool counted = false;  // a frame with truth
+  int observed = 0, visible = 0, visible_found = 0, fully_visible = 0, strong = 0, strong_found = 0, hidden = 0;
+  int ok_on_occluded = 0, ok_on_out_of_view = 0;
+  std::vector<std::pair<double, double>> offsets;  // (distance, signed outward distance)
+  std::vector<double> sigmas;
+  std::vector<std::string> strong_missed;
+};
+
+FramePart EvaluateFrame(const DatasetManifest& dataset, const DatasetEntry* entry, const FrameObservation& f) {
+  FramePart s;
+  if (entry == nullptr || !entry->frame_is_truth) return s;
+  const std::string truth_path = dataset.Path(entry->frame);
+  const json t = ReadJsonFile(truth_path, "sgcal-truth");
+  JsonReader r{truth_path};
+  std::map<int, TruthLeg> truth;
+  try {
     for (const json& jl : r.Get(t, "legs", "")) {
       TruthLeg leg;
       leg.status = r.String(r.Get(jl, "status", "legs[]"), "legs[].status");
@@ -96,69 +105,113 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
       }
       truth[r.Integer(r.Get(jl, "index", "legs[]"), "legs[].index")] = leg;
     }
-    } catch (const json::exception& e) {
-      throw InputError(truth_path, "legs", "the truth of conventions.md", e.what());
+  } catch (const json::exception& e) {
+    throw InputError(truth_path, "legs", "the truth of conventions.md", e.what());
+  }
+  s.counted = true;
+  cv::Mat grey;  // the ideal image, loaded when a fully visible leg needs its contrast
+  double noise = 0.0;
+  for (const LegAxisObservation& o : f.legs) {
+    const auto tl = truth.find(o.leg);
+    if (tl == truth.end()) continue;
+    const TruthLeg& T = tl->second;
+    ++s.observed;
+    if (T.status != "ok") {
+      ++s.hidden;
+      if (o.ok()) ++(T.status == "occluded" ? s.ok_on_occluded : s.ok_on_out_of_view);
+      continue;
     }
-    ++s.frames;
-    cv::Mat grey;  // the ideal image, loaded when a fully visible leg needs its contrast
-    double noise = 0.0;
-    for (const LegAxisObservation& o : f.legs) {
-      const auto tl = truth.find(o.leg);
-      if (tl == truth.end()) continue;
-      const TruthLeg& T = tl->second;
-      ++s.observed;
-      if (T.status != "ok") {
-        ++s.hidden;
-        if (o.ok()) ++(T.status == "occluded" ? s.ok_on_occluded : s.ok_on_out_of_view);
-        continue;
-      }
-      ++s.visible;
-      s.visible_found += o.ok();
-      if (o.ok() && o.lines_px.size() == 2) {
-        for (size_t i = 0; i < 2; ++i)
-          for (double a : {0.25, 0.5, 0.75}) {
-            const Vec2 p = T.segments[i][0] + a * (T.segments[i][1] - T.segments[i][0]);
-            // The detected line's distance to the true outline's point (orientation-free).
-            double best = 1e9;
-            const Eigen::Vector3d* nearest = nullptr;
-            size_t nearest_index = 0;
-            for (size_t li = 0; li < o.lines_px.size(); ++li) {
-              const Eigen::Vector3d& l = o.lines_px[li];
-              const double d = std::abs(l.x() * p.x() + l.y() * p.y() + l.z());
-              if (d < best) best = d, nearest = &l, nearest_index = li;
-            }
-            if (o.measured) {
-              const double sigma = (*o.measured)[nearest_index].sigma_offset_px;
-              sigmas.push_back(sigma);
-              sigma2 += sigma * sigma;
-            }
-            offsets.push_back(best);
-            offset2 += best * best;
-            // Signed: outward (the leg drawn wider) when p and the other outline lie on the same side of the
-            // detected line, inward when the line runs between them.
-            const Vec2 q = T.segments[1 - i][0] + a * (T.segments[1 - i][1] - T.segments[1 - i][0]);
-            const double side_p = nearest->x() * p.x() + nearest->y() * p.y() + nearest->z();
-            const double side_q = nearest->x() * q.x() + nearest->y() * q.y() + nearest->z();
-            outward_sum += (side_p * side_q > 0.0 ? 1.0 : -1.0) * best;
+    ++s.visible;
+    s.visible_found += o.ok();
+    if (o.ok() && o.lines_px.size() == 2) {
+      for (size_t i = 0; i < 2; ++i)
+        for (double a : {0.25, 0.5, 0.75}) {
+          const Vec2 p = T.segments[i][0] + a * (T.segments[i][1] - T.segments[i][0]);
+          // The detected line's distance to the true outline's point (orientation-free).
+          double best = 1e9;
+          const Eigen::Vector3d* nearest = nullptr;
+          size_t nearest_index = 0;
+          for (size_t li = 0; li < o.lines_px.size(); ++li) {
+            const Eigen::Vector3d& l = o.lines_px[li];
+            const double d = std::abs(l.x() * p.x() + l.y() * p.y() + l.z());
+            if (d < best) best = d, nearest = &l, nearest_index = li;
           }
+          if (o.measured) s.sigmas.push_back((*o.measured)[nearest_index].sigma_offset_px);
+          // Signed: outward (the leg drawn wider) when p and the other outline lie on the same side of the
+          // detected line, inward when the line runs between them.
+          const Vec2 q = T.segments[1 - i][0] + a * (T.segments[1 - i][1] - T.segments[1 - i][0]);
+          const double side_p = nearest->x() * p.x() + nearest->y() * p.y() + nearest->z();
+          const double side_q = nearest->x() * q.x() + nearest->y() * q.y() + nearest->z();
+          s.offsets.emplace_back(best, (side_p * side_q > 0.0 ? 1.0 : -1.0) * best);
+        }
+    }
+    if (!T.fully_visible) continue;
+    ++s.fully_visible;
+    if (grey.empty()) {
+      const GrayImage image = ReadGrayImage(dataset.Path(entry->image));
+      const float scale = 255.0f / static_cast<float>((1 << std::clamp(image.bits, 8, 16)) - 1);
+      grey.create(image.height, image.width, CV_32F);
+      for (int v = 0; v < image.height; ++v)
+        for (int u = 0; u < image.width; ++u)
+          grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
+      noise = ImageNoiseSigma(grey);
+      const FrameInfo info = ReadFrameInfo(truth_path);
+      if (info.intrinsics.has_distortion()) grey = UndistortImage(grey, info.intrinsics);
+    }
+    if (OutlineContrast(grey, PredictedLeg{o.leg, T.lines, T.segments, {}}) < 5.0 * noise) continue;
+    ++s.strong;
+    if (o.ok()) ++s.strong_found;
+    else s.strong_missed.push_back(std::string(ToString(o.status)) + (o.reason.empty() ? "" : " (" + o.reason + ")"));
+  }
+  return s;
+}
+
+}  // namespace
+
+DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set, int threads) {
+  SGCAL_CHECK(threads >= 1, "threads must be >= 1");
+  std::map<std::string, const DatasetEntry*> entries;
+  for (const DatasetEntry& e : dataset.frames) entries[e.id] = &e;
+  // The frames (their truth files and images) are read and evaluated by `threads` workers, each taking
+  // the next frame; the first error (in frame order) is rethrown.
+  const size_t n = set.frames.size();
+  std::vector<FramePart> parts(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < n;) {
+      const auto it = entries.find(set.frames[i].id);
+      try {
+        parts[i] = EvaluateFrame(dataset, it == entries.end() ? nullptr : it->second, set.frames[i]);
+      } catch (...) {
+        errors[i] = std::current_exception();
       }
-      if (!T.fully_visible) continue;
-      ++s.fully_visible;
-      if (grey.empty()) {
-        const GrayImage image = ReadGrayImage(dataset.Path(it->second->image));
-        const float scale = 255.0f / static_cast<float>((1 << std::clamp(image.bits, 8, 16)) - 1);
-        grey.create(image.height, image.width, CV_32F);
-        for (int v = 0; v < image.height; ++v)
-          for (int u = 0; u < image.width; ++u)
-            grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
-        noise = ImageNoiseSigma(grey);
-        const FrameInfo info = ReadFrameInfo(truth_path);
-        if (info.intrinsics.has_distortion()) grey = UndistortImage(grey, info.intrinsics);
-      }
-      if (OutlineContrast(grey, PredictedLeg{o.leg, T.lines, T.segments, {}}) < 5.0 * noise) continue;
-      ++s.strong;
-      if (o.ok()) ++s.strong_found;
-      else ++s.strong_missed[std::string(ToString(o.status)) + (o.reason.empty() ? "" : " (" + o.reason + ")")];
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int k = 1; k < std::min<int>(threads, static_cast<int>(n)); ++k) workers.emplace_back(work);
+  work();
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  DetectionTruthSummary s;
+  std::vector<double> offsets, sigmas;  // sigmas: the detector's sigma_offset_px of the line each offset sample measures
+  double offset2 = 0.0, outward_sum = 0.0, sigma2 = 0.0;
+  for (const FramePart& p : parts) {
+    s.frames += p.counted;
+    s.observed += p.observed, s.visible += p.visible, s.visible_found += p.visible_found;
+    s.fully_visible += p.fully_visible, s.strong += p.strong, s.strong_found += p.strong_found, s.hidden += p.hidden;
+    s.ok_on_occluded += p.ok_on_occluded, s.ok_on_out_of_view += p.ok_on_out_of_view;
+    for (const std::string& why : p.strong_missed) ++s.strong_missed[why];
+    for (const double sigma : p.sigmas) {
+      sigmas.push_back(sigma);
+      sigma2 += sigma * sigma;
+    }
+    for (const auto& [best, outward] : p.offsets) {
+      offsets.push_back(best);
+      offset2 += best * best;
+      outward_sum += outward;
     }
   }
   s.offset_samples = static_cast<int>(offsets.size());

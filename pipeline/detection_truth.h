@@ -43,7 +43,9 @@ struct DetectionTruthSummary {
 };
 
 // InputError naming the file for a truth file that cannot be read; frames of
-// `observations` without truth (imported images) are skipped.
-DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& observations);
+// `observations` without truth (imported images) are skipped. The frames are read by `threads` workers;
+// the summary is the same, bit for bit, at any count.
+DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& observations,
+                                                    int threads = 1);
 
 }  // namespace sgcal

@@ -170,7 +170,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   r.detect_s = Seconds(t0);
   LogInfo("run: {}", r.detected.BriefReport());
   const DetectionTruthSummary against_truth = EvaluateDetectionAgainstTruth(
-      ReadDatasetManifest(File(out_dir, "dataset")), LoadObservations(File(out_dir, "observations.json")));
+      ReadDatasetManifest(File(out_dir, "dataset")), LoadObservations(File(out_dir, "observations.json")), o.threads);
   LogInfo("run: detection {}", against_truth.BriefReport());
 
   // 3. Calibrate with each method (the first one is the report's), 4. evaluate against the truth.
