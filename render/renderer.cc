@@ -322,12 +322,14 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
   gl.BindVertexArray(g.vao);
   gl.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
   // After the frame's vertices, its meshes' triangles again in reverse order, for the depth pre-pass's
-  // shading (DrawScene).
-  const size_t n_vertices = f.mesh.vertices.size(), n_mesh = static_cast<size_t>(f.mesh.mesh_vertex_count);
-  f.mesh.vertices.resize(n_vertices + n_mesh);
-  for (size_t t = 0; t + 2 < n_mesh; t += 3)
-    for (size_t i = 0; i < 3; ++i) f.mesh.vertices[n_vertices + n_mesh - 3 - t + i] = f.mesh.vertices[t + i];
-  f.reversed_mesh_first = static_cast<int>(n_vertices);
+  // shading (DrawScene: the one photoreal pass).
+  if (options_.exact_shortcuts && f.analytic && options_.shading == Shading::kPhotoreal) {
+    const size_t n_vertices = f.mesh.vertices.size(), n_mesh = static_cast<size_t>(f.mesh.mesh_vertex_count);
+    f.mesh.vertices.resize(n_vertices + n_mesh);
+    for (size_t t = 0; t + 2 < n_mesh; t += 3)
+      for (size_t i = 0; i < 3; ++i) f.mesh.vertices[n_vertices + n_mesh - 3 - t + i] = f.mesh.vertices[t + i];
+    f.reversed_mesh_first = static_cast<int>(n_vertices);
+  }
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(f.mesh.vertices.size() * sizeof(MeshVertex)),
                 f.mesh.vertices.data(), GL_STREAM_DRAW);
 
