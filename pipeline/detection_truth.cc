@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <thread>
-#include <cmath>
 #include <vector>
 
 #include <fmt/format.h>

@@ -552,7 +552,7 @@ void Renderer::DrawScene(const Frame& f, int m, double cx, double cy) {
     // nearest (GL_LEQUAL: the same fragments, the same vertex shader), so that each pixel is shaded once,
     // not once per covering face. The shading pass draws the triangles in reverse order: of fragments at
     // the same depth (two parts' coplanar faces) the last drawn is kept, which is then the one that
-    // GL_LESS in the original order keeps. The same image at ~2/3 of the meshes' cost.
+    // GL_LESS in the original order keeps: the same image, bit for bit.
     // (In the point-sampled passes the cylinders come first and win their depth ties with the meshes,
     // which the pre-pass's GL_LEQUAL would give to the meshes: those passes go without it.)
     const bool pre_pass = options_.exact_shortcuts && m == 1 && f.analytic;
