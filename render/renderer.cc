@@ -216,8 +216,7 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
     // both sides of a branch, so a program for both would run the exact coverage's block, masked, in the
     // point-sampled passes, and theirs in the one pass.
     gl_->cylinder[m] = Link(gl, shaders::kSceneVertex,
-                            {mode_headers[m], m < 2 ? "#define SGCAL_ANALYTIC 0\n" : "", shaders::kFragmentCommon,
-                             shaders::kCylinderFragment});
+                            {mode_headers[m], "#define SGCAL_ANALYTIC 0\n", shaders::kFragmentCommon, shaders::kCylinderFragment});
     if (m < 2)
       gl_->cylinder_exact[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 1\n",
                                                                 shaders::kFragmentCommon, shaders::kCylinderFragment});
@@ -714,12 +713,11 @@ unsigned Renderer::AccumulatePasses(Frame& f, int samples) {
     gl.Disable(GL_DEPTH_TEST);
     gl.Enable(GL_BLEND);
     gl.BlendFunc(GL_ONE, GL_ONE);
-    const GLuint accumulate = g.accumulate;
-    gl.UseProgram(accumulate);
+    gl.UseProgram(g.accumulate);
     gl.ActiveTexture(GL_TEXTURE0 + kMaxLights);
     gl.BindTexture(GL_TEXTURE_2D, g.pass_color);
-    gl.Uniform1i(gl.GetUniformLocation(accumulate, "u_pass"), kMaxLights);
-    gl.Uniform1f(gl.GetUniformLocation(accumulate, "u_weight"), weight);
+    gl.Uniform1i(gl.GetUniformLocation(g.accumulate, "u_pass"), kMaxLights);
+    gl.Uniform1f(gl.GetUniformLocation(g.accumulate, "u_weight"), weight);
     gl.BindVertexArray(g.empty_vao);
     gl.DrawArrays(GL_TRIANGLES, 0, 3);
   }

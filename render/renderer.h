@@ -126,7 +126,8 @@ class Renderer {
   void DrawShadowMaps(Frame& frame, const Iso3& T_base_effector);
   void SetSharedUniforms(const Frame& frame);
   void DrawScene(const Frame& frame, int program_mode, double cx, double cy);
-  unsigned AccumulatePasses(Frame& frame, int samples);  // the framebuffer that holds the image
+  // The framebuffer that holds the image; the edge band's passes leave theirs in frame.band_sum instead.
+  unsigned AccumulatePasses(Frame& frame, int samples);
   void EdgeBandPasses(Frame& frame, RenderedImage* image);     // edge_samples > 0
   void BandGeometry(Frame& frame, const std::vector<std::uint8_t>& tiles, int tiles_x, int tiles_y);
   RenderedImage ReadBack(const Frame& frame, unsigned image_fbo);

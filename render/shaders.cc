@@ -185,7 +185,7 @@ void main() {
 // a (R^2 - dist^2), dist the distance between the ray and the axis, which is
 // computed directly (w . (d x u) / |d x u|) for a well-conditioned silhouette.
 //
-// Exact coverage (u_analytic = 1, one pass at the pixel centres, modes 0 and
+// Exact coverage (SGCAL_ANALYTIC 1, one pass at the pixel centres, modes 0 and
 // 1): the silhouette is the strip between two image lines (u_line1, u_line2:
 // a u + b v + c with a^2 + b^2 = 1, positive inside); the fraction of the
 // pixel's unit square inside a line at signed distance d is, with
@@ -208,11 +208,6 @@ uniform vec4 u_intrinsics;
 uniform float u_image_height;
 uniform mat4 u_projection;
 uniform vec3 u_t_base_camera;
-#ifdef SGCAL_ANALYTIC
-const int u_analytic = SGCAL_ANALYTIC;  // a program for one kind of pass: llvmpipe runs both sides of a branch
-#else
-uniform int u_analytic;
-#endif
 uniform vec3 u_line1;
 uniform vec3 u_line2;
 
@@ -302,7 +297,7 @@ void main() {
   float t = Cast(Ray(p), n, s_hit);
   vec3 P = t * Ray(p);
 #if SGCAL_MODE != 2
-  if (u_analytic != 0) {
+  if (SGCAL_ANALYTIC != 0) {  // (a program per kind of pass: llvmpipe runs both sides of a branch)
     float d1 = dot(u_line1.xy, p) + u_line1.z, d2 = dot(u_line2.xy, p) + u_line2.z;
     float coverage = clamp(EdgeCoverage(d1, u_line1) + EdgeCoverage(d2, u_line2) - 1.0, 0.0, 1.0);
     if (coverage <= 0.0) discard;
