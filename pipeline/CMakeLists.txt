@@ -6,7 +6,7 @@ set(SGCAL_EXPERIMENT_SOURCES baseline.cc detection_truth.cc import_dataset.cc lo
 set(SGCAL_COMMAND_SOURCES calibrate_command.cc cli.cc compare_command.cc detect_command.cc import_command.cc
                           plan_poses_command.cc scene_command.cc scene_report.cc simulate_command.cc)
 if(SGCAL_BUILD_RENDER)
-  list(APPEND SGCAL_EXPERIMENT_SOURCES detector_evaluation.cc run_experiment.cc training_dataset.cc)
+  list(APPEND SGCAL_EXPERIMENT_SOURCES background_detection.cc detector_evaluation.cc run_experiment.cc training_dataset.cc)
   list(APPEND SGCAL_COMMAND_SOURCES dataset_command.cc evaluate_detector_command.cc render_command.cc run_command.cc)
 endif()
 

@@ -69,21 +69,9 @@ std::string DetectionTruthSummary::BriefReport() const {
                      offset_samples, sigma_offset_rms_px, sigma_offset_median_px);
 }
 
-namespace {
-
-// One frame's share, kept in the frame's order so that the sums come out as one sequential pass would
-// add them (the same bits at any thread count).
-struct FramePart {
-  bool counted = false;  // a frame with truth
-  int observed = 0, visible = 0, visible_found = 0, fully_visible = 0, strong = 0, strong_found = 0, hidden = 0;
-  int ok_on_occluded = 0, ok_on_out_of_view = 0;
-  std::vector<std::pair<double, double>> offsets;  // (distance, signed outward distance)
-  std::vector<double> sigmas;
-  std::vector<std::string> strong_missed;
-};
-
-FramePart EvaluateFrame(const DatasetManifest& dataset, const DatasetEntry* entry, const FrameObservation& f) {
-  FramePart s;
+DetectionTruthFrame EvaluateFrameAgainstTruth(const DatasetManifest& dataset, const DatasetEntry* entry,
+                                              const FrameObservation& f) {
+  DetectionTruthFrame s;
   if (entry == nullptr || !entry->frame_is_truth) return s;
   const std::string truth_path = dataset.Path(entry->frame);
   const json t = ReadJsonFile(truth_path, "sgcal-truth");
@@ -166,8 +154,6 @@ FramePart EvaluateFrame(const DatasetManifest& dataset, const DatasetEntry* entr
   return s;
 }
 
-}  // namespace
-
 DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& set, int threads) {
   SGCAL_CHECK(threads >= 1, "threads must be >= 1");
   std::map<std::string, const DatasetEntry*> entries;
@@ -175,14 +161,14 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
   // The frames (their truth files and images) are read and evaluated by `threads` workers, each taking
   // the next frame; the first error (in frame order) is rethrown.
   const size_t n = set.frames.size();
-  std::vector<FramePart> parts(n);
+  std::vector<DetectionTruthFrame> parts(n);
   std::vector<std::exception_ptr> errors(n);
   std::atomic<size_t> next{0};
   const auto work = [&] {
     for (size_t i; (i = next.fetch_add(1)) < n;) {
       const auto it = entries.find(set.frames[i].id);
       try {
-        parts[i] = EvaluateFrame(dataset, it == entries.end() ? nullptr : it->second, set.frames[i]);
+        parts[i] = EvaluateFrameAgainstTruth(dataset, it == entries.end() ? nullptr : it->second, set.frames[i]);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -194,11 +180,15 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
   for (std::thread& w : workers) w.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
+  return SumDetectionTruth(parts);
+}
 
+// Summed in frame order, as one sequential pass would add them (the same bits at any thread count).
+DetectionTruthSummary SumDetectionTruth(const std::vector<DetectionTruthFrame>& parts) {
   DetectionTruthSummary s;
   std::vector<double> offsets, sigmas;  // sigmas: the detector's sigma_offset_px of the line each offset sample measures
   double offset2 = 0.0, outward_sum = 0.0, sigma2 = 0.0;
-  for (const FramePart& p : parts) {
+  for (const DetectionTruthFrame& p : parts) {
     s.frames += p.counted;
     s.observed += p.observed, s.visible += p.visible, s.visible_found += p.visible_found;
     s.fully_visible += p.fully_visible, s.strong += p.strong, s.strong_found += p.strong_found, s.hidden += p.hidden;

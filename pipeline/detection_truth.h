@@ -18,6 +18,8 @@
 
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -47,5 +49,21 @@ struct DetectionTruthSummary {
 // the summary is the same, bit for bit, at any count.
 DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& dataset, const ObservationSet& observations,
                                                     int threads = 1);
+
+// The same in parts, for frames scored as they are detected (`sgcal run`,
+// pipeline/background_detection.h): one frame's share (its truth and image
+// read under dataset.dir; entry null or not a rendered frame: not counted),
+// then the shares summed in frame order, the same bits as above.
+struct DetectionTruthFrame {
+  bool counted = false;  // a frame with truth
+  int observed = 0, visible = 0, visible_found = 0, fully_visible = 0, strong = 0, strong_found = 0, hidden = 0;
+  int ok_on_occluded = 0, ok_on_out_of_view = 0;
+  std::vector<std::pair<double, double>> offsets;  // (distance, signed outward distance)
+  std::vector<double> sigmas;
+  std::vector<std::string> strong_missed;
+};
+DetectionTruthFrame EvaluateFrameAgainstTruth(const DatasetManifest& dataset, const DatasetEntry* entry,
+                                              const FrameObservation& frame);
+DetectionTruthSummary SumDetectionTruth(const std::vector<DetectionTruthFrame>& frames);
 
 }  // namespace sgcal

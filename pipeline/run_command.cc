@@ -65,6 +65,8 @@ void RunRun(const RunArgs& a) {
           scene.cameras.size(), scene.pose_plan.kind == PosePlan::Kind::kExplicit ? scene.pose_plan.poses.size()
                                                                                    : static_cast<size_t>(scene.pose_plan.count),
           a.shots, out.final_path().string());
+  // Python and matplotlib load while the run's checks and renders go on.
+  PendingPlot figure5("plot_figure5.py", {out.file("report.json"), out.file("figure5.png")});
   RunExperimentResult r;
   {
     LogCapture log;
@@ -86,7 +88,7 @@ void RunRun(const RunArgs& a) {
   const RunMethodResult& first = r.First();
   std::printf("method %s:\n%s", ToString(first.calibration.method),
               Table2Text(r.ground_truth, first.calibration.initial, first.calibration.identified).c_str());
-  RunPlotScript("plot_figure5.py", {out.file("report.json"), out.file("figure5.png")});
+  figure5.Go();
   std::printf("%s", r.BriefReport().c_str());
   std::vector<std::string> worse;
   if (baseline) worse = CompareWithBaseline(r.report, *baseline, a.expect, expect_options);

@@ -11,6 +11,7 @@
 #include "calib/measurements.h"
 #include "io/dataset_file.h"
 #include "io/json_file.h"
+#include "pipeline/background_detection.h"
 #include "pipeline/detection_truth.h"
 #include "pipeline/log.h"
 #include "render/contrast_check.h"
@@ -120,7 +121,7 @@ std::string RunExperimentResult::BriefReport() const {
     if (m.ok)
       s += fmt::format("{:<6} verdict (no truth needed): {}\n", ToString(m.method), m.check.Verdict());
   s += "(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n";
-  s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s, calibrate {:.2f} s, total {:.1f} s\n",
+  s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s after it, calibrate {:.2f} s, total {:.1f} s\n",
                    detected.legs_ok, detected.legs, render_s, detect_s, calibrate_s, total_s);
   return s;
 }
@@ -143,7 +144,16 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
     for (const std::string& w : CheckOutlineContrast(scene, check).warnings) LogInfo("warning: {}", w);
   }
 
-  // 1. Render the truth.
+  // 1. Render the truth, 2. detect with the a priori model: each frame as
+  // soon as it is written, on the CPU time the renderer leaves idle
+  // (pipeline/background_detection.h); the observations are the bytes
+  // `sgcal detect` would write for the finished dataset.
+  DetectDatasetOptions det;
+  det.detector.kind = o.detector;
+  det.detector.width_rescue = o.width_rescue;
+  det.threads = o.threads;
+  if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
+  BackgroundDetection detection(a_priori, det, /*score_against_truth=*/true);
   DatasetOptions d;
   d.render.shading = o.shading;
   d.render.samples_per_pixel = o.samples_per_pixel;
@@ -153,24 +163,27 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   d.encoder_noise_m = o.encoder_noise_m;
   d.output = OutputOptions{"--out", "render", false, {}};  // inside the run's own (staged) folder
   auto t0 = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point t_rendered;
+  d.frame_written = [&detection](size_t index, const std::string& root, const DatasetEntry& entry) {
+    detection.FrameWritten(index, root, entry);
+  };
+  d.before_commit = [&] {
+    t_rendered = std::chrono::steady_clock::now();
+    detection.Finish();  // the staged files are read before they move
+  };
   r.rendered = WriteDataset(scene, d, File(out_dir, "dataset"), FrameProgress("rendered"));
-  r.render_s = Seconds(t0);
+  r.render_s = std::chrono::duration<double>(t_rendered - t0).count();
   LogInfo("run: {}", r.rendered.BriefReport());
 
-  // 2. Detect with the a priori model.
   WriteTextFileAtomic(File(out_dir, "a_priori.yaml"), SceneToYaml(a_priori));
-  DetectDatasetOptions det;
-  det.detector.kind = o.detector;
-  det.detector.width_rescue = o.width_rescue;
-  det.threads = o.threads;
-  if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
-  t0 = std::chrono::steady_clock::now();
-  r.detected = DetectDataset(ReadDatasetManifest(File(out_dir, "dataset")), a_priori, det, File(out_dir, "observations.json"),
-                             FrameProgress("detected"));
-  r.detect_s = Seconds(t0);
-  LogInfo("run: {}", r.detected.BriefReport());
-  const DetectionTruthSummary against_truth = EvaluateDetectionAgainstTruth(
-      ReadDatasetManifest(File(out_dir, "dataset")), LoadObservations(File(out_dir, "observations.json")), o.threads);
+  const DatasetManifest dataset = ReadDatasetManifest(File(out_dir, "dataset"));
+  r.detected = SaveDatasetObservations(dataset, detection.Observations(dataset.frames.size()), det,
+                                       File(out_dir, "observations.json"));
+  r.detect_s = Seconds(t_rendered);  // the part the render did not hide
+  r.detected.seconds = r.detect_s;
+  LogInfo("run: detected {} frames, {}/{} legs measured: {} of the frames while rendering, the rest in {:.1f} s after it",
+          r.detected.frames, r.detected.legs_ok, r.detected.legs, detection.frames_in_background(), r.detect_s);
+  const DetectionTruthSummary against_truth = SumDetectionTruth(detection.Truth(dataset.frames.size()));
   LogInfo("run: detection {}", against_truth.BriefReport());
 
   // 3. Calibrate with each method (the first one is the report's), 4. evaluate against the truth.

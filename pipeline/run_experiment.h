@@ -68,6 +68,8 @@ struct RunExperimentResult {
   const RunMethodResult& First() const;  // the first that succeeded: the report's
   DatasetSummary rendered;
   DetectSummary detected;
+  // detect_s: the detection after the last frame rendered (the frames before it are detected while the rest
+  // render, pipeline/background_detection.h).
   double render_s = 0.0, detect_s = 0.0, calibrate_s = 0.0, total_s = 0.0;
   std::string BriefReport() const;  // dX, dE before -> after per method, legs measured, timings
 };

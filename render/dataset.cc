@@ -122,6 +122,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
           if (options.render.masks) entry.mask = mask_rel;
           if (options.exr) entry.exr = exr_rel;
         }
+        const size_t index = manifest.frames.size();
         manifest.frames.push_back(entry);
         const std::uint64_t frame_key = (static_cast<std::uint64_t>(c) << 40) ^ (static_cast<std::uint64_t>(k) << 20) ^
                                         static_cast<std::uint64_t>(shot);
@@ -138,6 +139,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
             }
             if (options.exr) WriteFloatExr((root / exr_rel).string(), image.width, image.height, image.value, meta);
           }
+          if (options.frame_written) options.frame_written(index, root.string(), entry);
         };
         if (options.threads == 1) {
           job();
@@ -151,6 +153,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
     }
   }
   drain(0);
+  if (options.before_commit) options.before_commit();
   WriteTextFileAtomic((root_dir / "scene.yaml").string(), SceneToYaml(scene));
   WriteTextFileAtomic((root_dir / "manifest.json").string(), DatasetManifestJson(manifest).dump(2) + "\n");
 

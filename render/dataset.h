@@ -11,9 +11,11 @@
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
 #include <functional>
 #include <string>
 
+#include "io/dataset_file.h"
 #include "io/output_dir.h"
 #include "render/renderer.h"
 
@@ -27,6 +29,16 @@ struct DatasetOptions {
   int threads = 2;               // sensor + encoding workers; the bytes do not depend on it
   double encoder_noise_m = 0.0;  // encoder readings = true + uniform noise in [-e, e]
   OutputOptions output{"--out", "render", false, {}};  // the output folder's rules (io/output_dir.h)
+  // For a caller that reads frames while the rest still render (`sgcal run`
+  // detects them meanwhile). frame_written(index, root_dir, entry) is called
+  // once per frame, from a worker thread and in any order, as soon as the
+  // frame's image and truth are on disk under root_dir (the staging folder;
+  // index = the frame's place in the manifest). before_commit() is called
+  // once, after the last frame_written and before the staging folder becomes
+  // out_dir: whatever reads the staged files must be done when it returns.
+  // It is not called when rendering fails. Both may be empty.
+  std::function<void(std::size_t index, const std::string& root_dir, const DatasetEntry& entry)> frame_written;
+  std::function<void()> before_commit;
   std::string Validate() const;  // empty when usable
 };
 

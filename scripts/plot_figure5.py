@@ -2,9 +2,12 @@
 """Figure 5 of Renaud et al. 2003: mean estimation errors |xi_id - xi_gt| (bars)
 and the ground-truth values (line) of the thirty parameters.
 
-usage: plot_figure5.py REPORT_OR_SIMULATION.json OUT.png
+usage: plot_figure5.py [--when-told] REPORT_OR_SIMULATION.json OUT.png
 Reads an sgcal-report (sgcal run: one calibration) or an sgcal-simulation
 (sgcal simulate: mean over the trials, one panel per reading of Table 1).
+--when-told: load matplotlib, then wait for the line "go" on stdin before
+reading the report (sgcal run starts the script before the report exists,
+pipeline/plot.h); end of input without it: exit 0, nothing written.
 """
 import json
 import sys
@@ -39,7 +42,12 @@ def panel(ax, title, truth_m, error_m, before_m=None):
 
 
 def main():
-    src, out = sys.argv[1], sys.argv[2]
+    args = sys.argv[1:]
+    if args and args[0] == "--when-told":
+        args = args[1:]
+        if sys.stdin.readline().strip() != "go":
+            return
+    src, out = args[0], args[1]
     with open(src) as f:
         d = json.load(f)
     if d["format"] == "sgcal-report":

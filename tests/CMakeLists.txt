@@ -28,7 +28,7 @@ set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
     render/contrast_check_test.cc render/distortion_test.cc render/edge_band_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
-  list(APPEND PIPELINE_TEST_SOURCES pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
+  list(APPEND PIPELINE_TEST_SOURCES pipeline/background_detection_test.cc pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
        pipeline/import_test.cc pipeline/leg_detector_test.cc pipeline/run_experiment_test.cc)
 endif()
 sgcal_part_tests(pipeline LIBS sgcal_pipeline SOURCES ${PIPELINE_TEST_SOURCES})

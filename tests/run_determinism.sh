@@ -2,7 +2,8 @@
 # run_determinism.sh SGCAL SCENE WORKDIR
 # `sgcal run` twice, on 1 and on 2 threads: every file it writes for machines
 # (report, observations, calibrations, a priori scene, manifest, truth, images)
-# must be the same bytes (conventions.md, "Determinism").
+# must be the same bytes (conventions.md, "Determinism"); the observations are
+# those `sgcal detect` writes for the same dataset.
 set -eu
 sgcal=$1; scene=$2; work=$3
 rm -rf "$work"; mkdir -p "$work"
@@ -15,3 +16,8 @@ while IFS= read -r f; do
   n=$((n + 1))
 done < <(find . -type f ! -name '*.png' -o -type f -path './dataset/images/*' | sort)
 echo "$n files identical"
+# The run detects each frame while the next ones render (pipeline/background_detection.h): its
+# observations are the bytes `sgcal detect` writes for the finished dataset.
+"$sgcal" -q detect --dataset dataset --scene a_priori.yaml --threads 2 --out detected_after.json
+cmp -s observations.json detected_after.json || { echo "the run's observations differ from sgcal detect's"; exit 1; }
+echo "observations identical to sgcal detect's"

@@ -182,15 +182,23 @@ std::string DetectSummary::BriefReport() const {
                      frames ? 1e3 * seconds / frames : 0.0);
 }
 
-DetectSummary DetectDataset(const DatasetManifest& manifest, const Scene& scene, const DetectDatasetOptions& options,
-                            const std::string& out_json, const std::function<void(int, int)>& progress) {
-  if (const std::string invalid = options.Validate(); !invalid.empty()) throw InputError("detector options: " + invalid);
-  const auto t0 = std::chrono::steady_clock::now();
-  if (!options.overlay_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(options.overlay_dir, ec);
-    if (ec) throw InputError(fmt::format("--overlay {}: cannot create the folder ({})", options.overlay_dir, ec.message()));
-  }
+void CreateOverlayFolder(const DetectDatasetOptions& options) {
+  if (options.overlay_dir.empty()) return;
+  std::error_code ec;
+  fs::create_directories(options.overlay_dir, ec);
+  if (ec) throw InputError(fmt::format("--overlay {}: cannot create the folder ({})", options.overlay_dir, ec.message()));
+}
+
+FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
+                                    const DetectDatasetOptions& options) {
+  return DetectFrame(entry, ReadFrame(dataset, entry, scene), scene, options);
+}
+
+namespace {
+
+// The observation set's header (detector, dataset folder relative to the file).
+ObservationSet ObservationSetFor(const DatasetManifest& manifest, const DetectDatasetOptions& options,
+                                 const std::string& out_json) {
   ObservationSet set;
   set.detector = ToString(options.detector.kind);
   set.model_free = options.detector.model_free;
@@ -199,23 +207,47 @@ DetectSummary DetectDataset(const DatasetManifest& manifest, const Scene& scene,
                     .lexically_normal()
                     .lexically_relative(fs::absolute(fs::path(out_json)).parent_path().lexically_normal())
                     .generic_string();
+  return set;
+}
+
+void AddFrame(FrameObservation frame, ObservationSet& set, DetectSummary& summary) {
+  for (const auto* legs : {&frame.legs, &frame.cylinders})
+    for (const LegAxisObservation& o : *legs) {
+      ++summary.legs;
+      summary.legs_ok += o.ok();
+    }
+  ++summary.frames;
+  set.frames.push_back(std::move(frame));
+}
+
+}  // namespace
+
+DetectSummary SaveDatasetObservations(const DatasetManifest& dataset, std::vector<FrameObservation> frames,
+                                      const DetectDatasetOptions& options, const std::string& out_json) {
+  SGCAL_CHECK(frames.size() == dataset.frames.size(), "one detected frame per dataset frame");
+  const auto t0 = std::chrono::steady_clock::now();
+  ObservationSet set = ObservationSetFor(dataset, options, out_json);
+  DetectSummary summary;
+  for (FrameObservation& f : frames) AddFrame(std::move(f), set, summary);
+  SaveObservations(set, out_json);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+DetectSummary DetectDataset(const DatasetManifest& manifest, const Scene& scene, const DetectDatasetOptions& options,
+                            const std::string& out_json, const std::function<void(int, int)>& progress) {
+  if (const std::string invalid = options.Validate(); !invalid.empty()) throw InputError("detector options: " + invalid);
+  const auto t0 = std::chrono::steady_clock::now();
+  CreateOverlayFolder(options);
+  ObservationSet set = ObservationSetFor(manifest, options, out_json);
   std::vector<FrameObservation> results(manifest.frames.size());
   DetectSummary summary;
   // Frames are independent: they run on `threads` workers and are assembled in frame order (same bytes).
   ParallelForOrdered(
       results.size(), options.threads,
+      [&](size_t f) { results[f] = DetectDatasetFrame(manifest, manifest.frames[f], scene, options); },
       [&](size_t f) {
-        const DatasetEntry& entry = manifest.frames[f];
-        results[f] = DetectFrame(entry, ReadFrame(manifest, entry, scene), scene, options);
-      },
-      [&](size_t f) {
-        for (const auto* legs : {&results[f].legs, &results[f].cylinders})
-          for (const LegAxisObservation& o : *legs) {
-            ++summary.legs;
-            summary.legs_ok += o.ok();
-          }
-        ++summary.frames;
-        set.frames.push_back(std::move(results[f]));
+        AddFrame(std::move(results[f]), set, summary);
         if (progress) progress(static_cast<int>(f) + 1, static_cast<int>(results.size()));
       });
   SaveObservations(set, out_json);

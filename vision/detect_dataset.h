@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "io/dataset_file.h"
 #include "io/observations.h"
@@ -40,5 +41,18 @@ struct DetectSummary {
 // in frame order.
 DetectSummary DetectDataset(const DatasetManifest& dataset, const Scene& scene, const DetectDatasetOptions& options,
                             const std::string& out_json, const std::function<void(int, int)>& progress = {});
+
+// The same in parts, for frames detected as they arrive (`sgcal run` detects
+// while the rest of the dataset renders, pipeline/background_detection.h):
+//  - CreateOverlayFolder: the overlay folder, if any, before the first frame;
+//  - DetectDatasetFrame: one frame whose files lie under dataset.dir (e.g. a
+//    dataset's staging folder), from any thread; InputError as above;
+//  - SaveDatasetObservations: the observations file of frames[f] =
+//    DetectDatasetFrame(dataset.frames[f]), the same bytes as DetectDataset.
+void CreateOverlayFolder(const DetectDatasetOptions& options);
+FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
+                                    const DetectDatasetOptions& options);
+DetectSummary SaveDatasetObservations(const DatasetManifest& dataset, std::vector<FrameObservation> frames,
+                                      const DetectDatasetOptions& options, const std::string& out_json);
 
 }  // namespace sgcal

@@ -1,0 +1,144 @@
+#include "pipeline/background_detection.h"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <chrono>
+
+#include <opencv2/core/utility.hpp>
+
+#include "pipeline/log.h"
+#include "scenes/errors.h"
+
+namespace sgcal {
+
+BackgroundDetection::BackgroundDetection(const Scene& scene, const DetectDatasetOptions& options,
+                                         bool score_against_truth)
+    : scene_(scene), options_(options), score_against_truth_(score_against_truth) {
+  if (const std::string invalid = options_.Validate(); !invalid.empty())
+    throw InputError("detector options: " + invalid);
+  CreateOverlayFolder(options_);
+  // OpenCV's own worker threads (its parallel loops inside the detector) take
+  // the scheduling class of the thread that starts them: start them here, at
+  // normal priority, before an idle worker's first OpenCV call could.
+  cv::parallel_for_(cv::Range(0, 4 * std::max(1, cv::getNumThreads())),
+                    [](const cv::Range&) { std::this_thread::sleep_for(std::chrono::microseconds(200)); });
+  for (int k = 0; k < options_.threads; ++k) idle_workers_.emplace_back([this] { IdleWorker(); });
+}
+
+BackgroundDetection::~BackgroundDetection() { Stop(); }
+
+void BackgroundDetection::Stop() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finishing_ = true;
+    queue_.clear();
+  }
+  wake_.notify_all();
+  for (std::thread& w : idle_workers_)
+    if (w.joinable()) w.join();
+}
+
+void BackgroundDetection::FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(Job{index, root_dir, entry});
+  }
+  wake_.notify_one();
+}
+
+void BackgroundDetection::Process(const Job& job) {
+  Result r;
+  try {
+    DatasetManifest at;  // the frame's files where they lie now (the dataset's staging folder)
+    at.dir = job.root_dir;
+    r.observation = DetectDatasetFrame(at, job.entry, scene_, options_);
+    if (score_against_truth_) r.truth = EvaluateFrameAgainstTruth(at, &job.entry, r.observation);
+  } catch (...) {
+    r.error = std::current_exception();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  results_[job.index] = std::move(r);
+}
+
+void BackgroundDetection::IdleWorker() {
+  // SCHED_IDLE: this thread runs only when a core has nothing else to run.
+  // Where the system refuses, it stays at normal priority (the same results,
+  // a slower render).
+  sched_param param{};
+  param.sched_priority = 0;
+  if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) != 0)
+    LogDebug("background detection: SCHED_IDLE refused; detecting at normal priority");
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [this] { return finishing_ || !queue_.empty(); });
+      if (finishing_) return;
+      job = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    Process(job);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_in_background_;
+  }
+}
+
+void BackgroundDetection::Finish() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    finishing_ = true;  // the idle workers finish the frame they hold and stop
+  }
+  wake_.notify_all();
+  // What is waiting, at the caller's priority: new threads inherit it.
+  const auto drain = [this] {
+    for (;;) {
+      Job job;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      Process(job);
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int k = 1; k < options_.threads; ++k) helpers.emplace_back(drain);
+  drain();
+  for (std::thread& h : helpers) h.join();
+  for (std::thread& w : idle_workers_)
+    if (w.joinable()) w.join();
+}
+
+std::vector<FrameObservation> BackgroundDetection::Observations(std::size_t frames) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SGCAL_CHECK(results_.size() == frames, "every frame handed over and done before Observations()");
+  std::vector<FrameObservation> out;
+  out.reserve(frames);
+  for (auto& [index, r] : results_) {
+    SGCAL_CHECK(index == out.size(), "frames handed over as 0..n-1");
+    if (r.error) std::rethrow_exception(r.error);
+    out.push_back(std::move(r.observation));
+  }
+  return out;
+}
+
+std::vector<DetectionTruthFrame> BackgroundDetection::Truth(std::size_t frames) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SGCAL_CHECK(results_.size() == frames, "every frame handed over and done before Truth()");
+  std::vector<DetectionTruthFrame> out;
+  out.reserve(frames);
+  for (auto& [index, r] : results_) {
+    if (r.error) std::rethrow_exception(r.error);
+    out.push_back(std::move(r.truth));
+  }
+  return out;
+}
+
+int BackgroundDetection::frames_in_background() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return done_in_background_;
+}
+
+}  // namespace sgcal

@@ -1,0 +1,89 @@
+// Detection overlapped with rendering (`sgcal run`).
+//
+// While a dataset renders, the machine is not quite busy: llvmpipe's threads
+// wait on the main thread's draws and read-backs, so 2 cores run ~1.75 busy.
+// That is enough to detect every frame meanwhile. Each frame is handed over
+// as soon as its image and truth are on disk (DatasetOptions::frame_written),
+// then detected (vision/detect_dataset.h, DetectDatasetFrame) and scored
+// against the truth (pipeline/detection_truth.h) by workers in the Linux
+// SCHED_IDLE class: they get only the CPU time nothing else wants, so the
+// render is not slowed. When the render is done, Finish() gives the frames
+// still waiting to workers of normal priority.
+//
+// The results do not depend on which worker took a frame, or when: every
+// frame is detected on its own and the results are kept in frame order, so
+// the observations are the bytes `sgcal detect` writes for the same dataset.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/dataset_file.h"
+#include "io/observations.h"
+#include "pipeline/detection_truth.h"
+#include "scenes/scene.h"
+#include "vision/detect_dataset.h"
+
+namespace sgcal {
+
+class BackgroundDetection {
+ public:
+  // `scene`: the a priori model the detector predicts with (kept by reference:
+  // it must outlive this object). options.threads workers; the truth scored
+  // too when score_against_truth.
+  BackgroundDetection(const Scene& scene, const DetectDatasetOptions& options, bool score_against_truth);
+  ~BackgroundDetection();  // stops: frames not started are dropped, running ones finish
+  BackgroundDetection(const BackgroundDetection&) = delete;
+  BackgroundDetection& operator=(const BackgroundDetection&) = delete;
+
+  // Frame `index` of the dataset (its place in the manifest) lies under
+  // root_dir. Thread-safe; any order.
+  void FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry);
+
+  // Blocks until every frame handed over is done: what is waiting goes to
+  // options.threads workers of normal priority (the calling thread among
+  // them). A frame's error is kept for Observations(), not thrown here.
+  void Finish();
+
+  // After Finish(): the frames 0..frames-1 in order. Rethrows the first
+  // frame's error (in frame order); SGCAL_CHECK that every frame was handed over.
+  std::vector<FrameObservation> Observations(std::size_t frames);
+  std::vector<DetectionTruthFrame> Truth(std::size_t frames);
+
+  int frames_in_background() const;  // frames the idle-class workers did (all but the last few, usually)
+
+ private:
+  struct Job {
+    std::size_t index = 0;
+    std::string root_dir;
+    DatasetEntry entry;
+  };
+  struct Result {
+    FrameObservation observation;
+    DetectionTruthFrame truth;
+    std::exception_ptr error;
+  };
+  void Process(const Job& job);
+  void IdleWorker();
+  void Stop();
+
+  const Scene& scene_;
+  const DetectDatasetOptions options_;
+  const bool score_against_truth_;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Job> queue_;
+  std::map<std::size_t, Result> results_;
+  bool finishing_ = false;
+  int done_in_background_ = 0;
+  std::vector<std::thread> idle_workers_;
+};
+
+}  // namespace sgcal
