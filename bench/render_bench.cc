@@ -1,6 +1,6 @@
 // Time per 1024x768 frame of the default scene: flat and photoreal at the
 // default (one pass, exact coverage) and at 16 supersampling passes, the
-// sensor model alone (1 and 2 threads), and a whole frame with its PNG
+// sensor model alone (1 and 2 threads), the PNG alone, and a whole frame with its PNG
 // (render + sensor + encode + write). The ...WithoutShortcuts variants render
 // without RenderOptions::exact_shortcuts (the same image, as before them):
 // the before and after of that work in one run.
@@ -75,6 +75,19 @@ void BM_SensorModel(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SensorModel)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The PNG alone (encode + write) of a photoreal frame after the sensor model, as `sgcal render` writes it.
+void BM_WriteFramePng(benchmark::State& state) {
+  Renderer r(RenderOptions{});
+  const Scene& s = TheScene();
+  const RenderedImage img = r.Render(s, s.cameras[0], s.cameras[0].intrinsics, s.platform.T_base_effector_home());
+  const SensorImage dn = ApplySensor(img.value, img.width, img.height, s.sensor, 1, 0, 2);
+  const std::string path = (std::filesystem::temp_directory_path() / "sgcal_render_bench_png.png").string();
+  for (auto _ : state) WriteGrayImage(path, dn.width, dn.height, dn.dn, dn.bits, ImageMetadata{});
+  state.counters["kB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e3;
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_WriteFramePng)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void PhotorealFrameWithPng(benchmark::State& state, bool shortcuts) {
   RenderOptions o;

@@ -1,6 +1,9 @@
 #include "io/image_io.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <csetjmp>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -9,6 +12,8 @@
 #include <memory>
 
 #include <OpenImageIO/imageio.h>
+#include <png.h>
+#include <zlib.h>
 #include <fmt/format.h>
 
 #include "io/atomic_file.h"
@@ -31,6 +36,83 @@ void Write(const std::string& path, const oiio::ImageSpec& spec, const void* dat
     throw RunError(fmt::format("{}: cannot write the image ({})", path, why));
   }
   CommitTemporary(tmp, path);
+}
+
+// A grey PNG (8- or 16-bit) by libpng itself, for the one setting OpenImageIO
+// does not pass on: zlib's Huffman-only strategy. Sensor noise leaves deflate
+// almost no repeated strings to find, so on a noisy 1024x768 frame with the
+// Sub filter Huffman coding alone takes 5 ms and 313 kB, against 8.4 ms and
+// 371 kB for level 1's string matching. The chunks are those OpenImageIO
+// writes (IHDR, tEXt Description and Software, IDAT, IEND) but its oFFs of
+// (0, 0), the default. false with libpng's message in `why` on failure.
+bool WriteGrayPng(const std::string& path, int width, int height, int bit_depth, const void* data,
+                  const std::string& description, std::string* why) {
+  std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) {
+    *why = std::strerror(errno);
+    return false;
+  }
+  static thread_local char message[256];
+  message[0] = 0;
+  png_structp png = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, nullptr,
+      [](png_structp p, png_const_charp m) {
+        std::snprintf(message, sizeof(message), "%s", m);
+        png_longjmp(p, 1);
+      },
+      [](png_structp, png_const_charp) {});
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  // Everything libpng may jump out of lies below setjmp, with no C++ object in scope.
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    *why = message[0] ? message : "libpng failed";
+    png_destroy_write_struct(&png, &info);
+    std::fclose(file);
+    return false;
+  }
+  png_init_io(png, file);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth,
+               PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+  png_set_compression_level(png, 1);
+  png_set_compression_strategy(png, Z_HUFFMAN_ONLY);
+  png_text text[2] = {};
+  text[0].compression = text[1].compression = PNG_TEXT_COMPRESSION_NONE;
+  text[0].key = const_cast<char*>("Description");
+  text[0].text = const_cast<char*>(description.c_str());
+  text[1].key = const_cast<char*>("Software");
+  text[1].text = const_cast<char*>("sgcal");
+  png_set_text(png, info, description.empty() ? text + 1 : text, description.empty() ? 1 : 2);
+  png_write_info(png, info);
+  if (bit_depth == 16) png_set_swap(png);  // host order (little-endian) to PNG's big-endian samples
+  const size_t row_bytes = static_cast<size_t>(width) * static_cast<size_t>(bit_depth / 8);
+  for (int v = 0; v < height; ++v)
+    png_write_row(png, static_cast<png_const_bytep>(data) + static_cast<size_t>(v) * row_bytes);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  if (std::fclose(file) != 0) {
+    *why = std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+// WriteGrayPng through a temporary file beside `path`, committed when complete.
+void WriteGrayPngFile(const std::string& path, int width, int height, int bit_depth, const void* data,
+                      const std::string& description) {
+  const std::string tmp = TemporaryPathBeside(path);
+  std::string why;
+  if (!WriteGrayPng(tmp, width, height, bit_depth, data, description, &why)) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw RunError(fmt::format("{}: cannot write the image ({})", path, why));
+  }
+  CommitTemporary(tmp, path);
+}
+
+bool IsPng(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".png";
 }
 
 void AddMetadata(oiio::ImageSpec& spec, const ImageMetadata& m) {
@@ -57,6 +139,7 @@ void WriteGrayImage(const std::string& path, int width, int height, const std::v
   if (bits <= 8) {
     std::vector<std::uint8_t> v8(values.size());
     for (size_t i = 0; i < values.size(); ++i) v8[i] = static_cast<std::uint8_t>(std::min<std::uint16_t>(values[i], 255));
+    if (bits == 8 && IsPng(path)) return WriteGrayPngFile(path, width, height, 8, v8.data(), metadata.description);
     oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT8);
     spec.attribute("oiio:BitsPerSample", bits);
     // zlib level 1 with the Sub filter on every row: on a noisy 1024x768 frame 11 ms and 371 kB, against
@@ -67,6 +150,7 @@ void WriteGrayImage(const std::string& path, int width, int height, const std::v
     spec.attribute("Software", "sgcal");
     Write(path, spec, v8.data());
   } else {
+    if (IsPng(path)) return WriteGrayPngFile(path, width, height, 16, values.data(), metadata.description);
     oiio::ImageSpec spec(width, height, 1, oiio::TypeDesc::UINT16);
     spec.attribute("png:compressionLevel", 1);
     spec.attribute("png:filter", 16);

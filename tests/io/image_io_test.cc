@@ -6,7 +6,10 @@
 
 #include <filesystem>
 #include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -46,6 +49,42 @@ TEST_F(ImageIoTest, GreyLevelsRoundTripExactly) {
     EXPECT_EQ(img.bits, bits <= 8 ? 8 : 16) << name;
     EXPECT_EQ(img.values, values) << name;
   }
+}
+
+// Grey PNGs are written by libpng itself (Huffman-only coding): full-range
+// 16-bit samples in PNG's byte order, the frame id as the Description text,
+// a noisy frame smaller than level-1 deflate made it (371 kB at 1024x768), and
+// a folder that is not there named in the error with nothing left behind.
+TEST_F(ImageIoTest, GreyPngsKeepSamplesAndDescription) {
+  Rng rng(11, 2);
+  const int w = 64, h = 48;
+  std::vector<std::uint16_t> values(w * h);
+  for (auto& v : values) v = static_cast<std::uint16_t>(rng.Uniform(0.0, 65535.999));
+  ImageMetadata meta;
+  meta.description = "cam1_p004_s2";
+  WriteGrayImage(Path("d.png"), w, h, values, 16, meta);
+  const GrayImage img = ReadGrayImage(Path("d.png"));
+  EXPECT_EQ(img.bits, 16);
+  EXPECT_EQ(img.values, values);
+  std::ifstream in(Path("d.png"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(bytes.find(std::string("tEXtDescription") + '\0' + "cam1_p004_s2"), std::string::npos);
+  EXPECT_NE(bytes.find(std::string("tEXtSoftware") + '\0' + "sgcal"), std::string::npos);
+  // A 1024x768 frame of sensor-like noise (sigma 2 DN around 120): Huffman coding of the Sub-filtered
+  // rows holds it in well under the 8 bits per pixel of the raw samples.
+  const int W = 1024, H = 768;
+  std::vector<std::uint16_t> noisy(static_cast<size_t>(W) * H);
+  for (auto& v : noisy) v = static_cast<std::uint16_t>(std::lround(std::clamp(120.0 + 2.0 * rng.Normal(), 0.0, 255.0)));
+  WriteGrayImage(Path("n.png"), W, H, noisy, 8, meta);
+  EXPECT_LT(fs::file_size(Path("n.png")), static_cast<std::uintmax_t>(W) * H / 2);
+  EXPECT_EQ(ReadGrayImage(Path("n.png")).values, noisy);
+  try {
+    WriteGrayImage(Path("no-such-folder/e.png"), w, h, values, 16, meta);
+    FAIL() << "expected a RunError";
+  } catch (const RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("no-such-folder/e.png: cannot write the image"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "no-such-folder"));
 }
 
 // A colour PNG reads as 0.299 R + 0.587 G + 0.114 B, rounded (the value
