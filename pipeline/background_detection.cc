@@ -52,8 +52,9 @@ void BackgroundDetection::Process(const Job& job) {
   try {
     DatasetManifest at;  // the frame's files where they lie now (the dataset's staging folder)
     at.dir = job.root_dir;
-    r.observation = DetectDatasetFrame(at, job.entry, scene_, options_);
-    if (score_against_truth_) r.truth = EvaluateFrameAgainstTruth(at, &job.entry, r.observation);
+    cv::Mat grey;  // the image as the detector read it, for the truth's contrast (read once)
+    r.observation = DetectDatasetFrame(at, job.entry, scene_, options_, score_against_truth_ ? &grey : nullptr);
+    if (score_against_truth_) r.truth = EvaluateFrameAgainstTruth(at, &job.entry, r.observation, grey);
   } catch (...) {
     r.error = std::current_exception();
   }

@@ -70,7 +70,7 @@ std::string DetectionTruthSummary::BriefReport() const {
 }
 
 DetectionTruthFrame EvaluateFrameAgainstTruth(const DatasetManifest& dataset, const DatasetEntry* entry,
-                                              const FrameObservation& f) {
+                                              const FrameObservation& f, const cv::Mat& grey_read) {
   DetectionTruthFrame s;
   if (entry == nullptr || !entry->frame_is_truth) return s;
   const std::string truth_path = dataset.Path(entry->frame);
@@ -136,12 +136,16 @@ DetectionTruthFrame EvaluateFrameAgainstTruth(const DatasetManifest& dataset, co
     if (!T.fully_visible) continue;
     ++s.fully_visible;
     if (grey.empty()) {
-      const GrayImage image = ReadGrayImage(dataset.Path(entry->image));
-      const float scale = 255.0f / static_cast<float>((1 << std::clamp(image.bits, 8, 16)) - 1);
-      grey.create(image.height, image.width, CV_32F);
-      for (int v = 0; v < image.height; ++v)
-        for (int u = 0; u < image.width; ++u)
-          grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
+      if (!grey_read.empty()) {
+        grey = grey_read;  // the same levels as below, read once by the detector
+      } else {
+        const GrayImage image = ReadGrayImage(dataset.Path(entry->image));
+        const float scale = 255.0f / static_cast<float>((1 << std::clamp(image.bits, 8, 16)) - 1);
+        grey.create(image.height, image.width, CV_32F);
+        for (int v = 0; v < image.height; ++v)
+          for (int u = 0; u < image.width; ++u)
+            grey.at<float>(v, u) = scale * image.values[static_cast<size_t>(v) * static_cast<size_t>(image.width) + static_cast<size_t>(u)];
+      }
       noise = ImageNoiseSigma(grey);
       const FrameInfo info = ReadFrameInfo(truth_path);
       if (info.intrinsics.has_distortion()) grey = UndistortImage(grey, info.intrinsics);

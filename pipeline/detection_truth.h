@@ -22,6 +22,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "io/dataset_file.h"
 #include "io/observations.h"
@@ -52,8 +53,10 @@ DetectionTruthSummary EvaluateDetectionAgainstTruth(const DatasetManifest& datas
 
 // The same in parts, for frames scored as they are detected (`sgcal run`,
 // pipeline/background_detection.h): one frame's share (its truth and image
-// read under dataset.dir; entry null or not a rendered frame: not counted),
-// then the shares summed in frame order, the same bits as above.
+// read under dataset.dir; entry null or not a rendered frame: not counted;
+// `grey`, when not empty, the image already read: vision/detect_dataset.h's
+// grey_at_file_depth), then the shares summed in frame order, the same bits
+// as above.
 struct DetectionTruthFrame {
   bool counted = false;  // a frame with truth
   int observed = 0, visible = 0, visible_found = 0, fully_visible = 0, strong = 0, strong_found = 0, hidden = 0;
@@ -63,7 +66,7 @@ struct DetectionTruthFrame {
   std::vector<std::string> strong_missed;
 };
 DetectionTruthFrame EvaluateFrameAgainstTruth(const DatasetManifest& dataset, const DatasetEntry* entry,
-                                              const FrameObservation& frame);
+                                              const FrameObservation& frame, const cv::Mat& grey = cv::Mat());
 DetectionTruthSummary SumDetectionTruth(const std::vector<DetectionTruthFrame>& frames);
 
 }  // namespace sgcal

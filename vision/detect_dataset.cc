@@ -25,6 +25,7 @@ struct FrameInput {
   FrameInfo info;
   Camera camera;
   cv::Mat grey;  // CV_32F
+  bool grey_at_file_depth = false;  // scaled by the file's own bit depth (the frame JSON says no other)
 };
 
 FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry, const Scene& scene) {
@@ -46,6 +47,7 @@ FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry,
                      fmt::format("{}x{}", image.width, image.height));
   // Grey levels on 0..255 whatever the bit depth, so edge thresholds mean the same everywhere.
   const int bits = std::clamp(in.info.image_bits.value_or(image.bits), 8, 16);
+  in.grey_at_file_depth = bits == std::clamp(image.bits, 8, 16);
   const float scale = 255.0f / static_cast<float>((1 << bits) - 1);
   in.grey.create(image.height, image.width, CV_32F);
   for (int v = 0; v < image.height; ++v)
@@ -190,8 +192,11 @@ void CreateOverlayFolder(const DetectDatasetOptions& options) {
 }
 
 FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
-                                    const DetectDatasetOptions& options) {
-  return DetectFrame(entry, ReadFrame(dataset, entry, scene), scene, options);
+                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth) {
+  const FrameInput in = ReadFrame(dataset, entry, scene);
+  FrameObservation f = DetectFrame(entry, in, scene, options);
+  if (grey_at_file_depth) *grey_at_file_depth = in.grey_at_file_depth ? in.grey : cv::Mat();
+  return f;
 }
 
 namespace {

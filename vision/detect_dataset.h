@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "io/dataset_file.h"
 #include "io/observations.h"
 #include "scenes/scene.h"
@@ -46,12 +48,14 @@ DetectSummary DetectDataset(const DatasetManifest& dataset, const Scene& scene, 
 // while the rest of the dataset renders, pipeline/background_detection.h):
 //  - CreateOverlayFolder: the overlay folder, if any, before the first frame;
 //  - DetectDatasetFrame: one frame whose files lie under dataset.dir (e.g. a
-//    dataset's staging folder), from any thread; InputError as above;
+//    dataset's staging folder), from any thread; InputError as above; with
+//    grey_at_file_depth, also the image it read (grey levels 0..255, CV_32F,
+//    scaled by the file's bit depth; empty when the frame JSON gave another);
 //  - SaveDatasetObservations: the observations file of frames[f] =
 //    DetectDatasetFrame(dataset.frames[f]), the same bytes as DetectDataset.
 void CreateOverlayFolder(const DetectDatasetOptions& options);
 FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
-                                    const DetectDatasetOptions& options);
+                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth = nullptr);
 DetectSummary SaveDatasetObservations(const DatasetManifest& dataset, std::vector<FrameObservation> frames,
                                       const DetectDatasetOptions& options, const std::string& out_json);
 
