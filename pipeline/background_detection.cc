@@ -91,6 +91,15 @@ void BackgroundDetection::Finish() {
     finishing_ = true;  // the idle workers finish the frame they hold and stop
   }
   wake_.notify_all();
+  // The idle workers' frames in hand must not starve behind other programs'
+  // threads now that we wait for them: back to the normal class. Linux lets
+  // a process do so with CAP_SYS_NICE or an RLIMIT_NICE of 20; otherwise they
+  // finish at idle priority (the same results, later on a busy machine).
+  sched_param normal{};
+  normal.sched_priority = 0;
+  for (std::thread& w : idle_workers_)
+    if (w.joinable() && pthread_setschedparam(w.native_handle(), SCHED_OTHER, &normal) != 0)
+      LogDebug("background detection: a worker's frame finishes at idle priority (no permission to raise it)");
   // What is waiting, at the caller's priority: new threads inherit it.
   const auto drain = [this] {
     for (;;) {

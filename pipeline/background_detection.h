@@ -8,7 +8,10 @@
 // against the truth (pipeline/detection_truth.h) by workers in the Linux
 // SCHED_IDLE class: they get only the CPU time nothing else wants, so the
 // render is not slowed. When the render is done, Finish() gives the frames
-// still waiting to workers of normal priority.
+// still waiting to workers of normal priority, and puts the idle workers'
+// frames in hand back in the normal class where Linux allows it (root,
+// CAP_SYS_NICE or RLIMIT_NICE 20; else those few frames finish at idle
+// priority, which on a machine kept busy by other programs can take seconds).
 //
 // The results do not depend on which worker took a frame, or when: every
 // frame is detected on its own and the results are kept in frame order, so
