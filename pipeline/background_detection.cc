@@ -39,10 +39,13 @@ void BackgroundDetection::Stop() {
     if (w.joinable()) w.join();
 }
 
-void BackgroundDetection::FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry) {
+void BackgroundDetection::FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry,
+                                       GrayImage pixels) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.push_back(Job{index, root_dir, entry});
+    const bool keep = !pixels.values.empty() && queued_with_pixels_ < kFramesKeptInMemory;
+    queued_with_pixels_ += keep;
+    queue_.push_back(Job{index, root_dir, entry, keep ? std::move(pixels) : GrayImage{}});
   }
   wake_.notify_one();
 }
@@ -53,7 +56,8 @@ void BackgroundDetection::Process(const Job& job) {
     DatasetManifest at;  // the frame's files where they lie now (the dataset's staging folder)
     at.dir = job.root_dir;
     cv::Mat grey;  // the image as the detector read it, for the truth's contrast (read once)
-    r.observation = DetectDatasetFrame(at, job.entry, scene_, options_, score_against_truth_ ? &grey : nullptr);
+    r.observation = DetectDatasetFrame(at, job.entry, scene_, options_, score_against_truth_ ? &grey : nullptr,
+                                       job.pixels.values.empty() ? nullptr : &job.pixels);
     if (score_against_truth_) r.truth = EvaluateFrameAgainstTruth(at, &job.entry, r.observation, grey);
   } catch (...) {
     r.error = std::current_exception();
@@ -78,6 +82,7 @@ void BackgroundDetection::IdleWorker() {
       if (finishing_) return;
       job = std::move(queue_.front());
       queue_.pop_front();
+      queued_with_pixels_ -= !job.pixels.values.empty();
     }
     Process(job);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -109,6 +114,7 @@ void BackgroundDetection::Finish() {
         if (queue_.empty()) return;
         job = std::move(queue_.front());
         queue_.pop_front();
+        queued_with_pixels_ -= !job.pixels.values.empty();
       }
       Process(job);
     }

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "io/dataset_file.h"
+#include "io/image_io.h"
 #include "io/observations.h"
 #include "pipeline/detection_truth.h"
 #include "scenes/scene.h"
@@ -47,8 +48,12 @@ class BackgroundDetection {
   BackgroundDetection& operator=(const BackgroundDetection&) = delete;
 
   // Frame `index` of the dataset (its place in the manifest) lies under
-  // root_dir. Thread-safe; any order.
-  void FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry);
+  // root_dir; `pixels`, the image file's content (DatasetOptions::
+  // frame_written), is kept for the detector while few frames wait (at most
+  // kFramesKeptInMemory, ~1.5 MB each), else the file is read back. Thread-
+  // safe; any order.
+  void FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, GrayImage pixels = {});
+  static constexpr int kFramesKeptInMemory = 16;
 
   // Blocks until every frame handed over is done: what is waiting goes to
   // options.threads workers of normal priority (the calling thread among
@@ -67,6 +72,7 @@ class BackgroundDetection {
     std::size_t index = 0;
     std::string root_dir;
     DatasetEntry entry;
+    GrayImage pixels;  // empty: read the file
   };
   struct Result {
     FrameObservation observation;
@@ -83,6 +89,7 @@ class BackgroundDetection {
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<Job> queue_;
+  int queued_with_pixels_ = 0;
   std::map<std::size_t, Result> results_;
   bool finishing_ = false;
   int done_in_background_ = 0;

@@ -164,9 +164,8 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   d.output = OutputOptions{"--out", "render", false, {}};  // inside the run's own (staged) folder
   auto t0 = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point t_rendered;
-  d.frame_written = [&detection](size_t index, const std::string& root, const DatasetEntry& entry) {
-    detection.FrameWritten(index, root, entry);
-  };
+  d.frame_written = [&detection](size_t index, const std::string& root, const DatasetEntry& entry,
+                                 const GrayImage& pixels) { detection.FrameWritten(index, root, entry, pixels); };
   d.before_commit = [&] {
     t_rendered = std::chrono::steady_clock::now();
     detection.Finish();  // the staged files are read before they move

@@ -128,7 +128,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
                                         static_cast<std::uint64_t>(shot);
         const fs::path root = root_dir;
         auto job = [=, &scene, &options, image = (shot + 1 == options.shots ? std::move(image) : image)]() {
-          const StoredValues stored = ToStoredValues(image, scene, sensor, frame_key);
+          StoredValues stored = ToStoredValues(image, scene, sensor, frame_key);
           WriteGrayImage((root / image_rel).string(), image.width, image.height, stored.values, stored.bits, meta);
           WriteTextFileAtomic((root / truth_rel).string(), truth_json.dump(2) + "\n");
           if (shot == 0) {
@@ -139,7 +139,14 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
             }
             if (options.exr) WriteFloatExr((root / exr_rel).string(), image.width, image.height, image.value, meta);
           }
-          if (options.frame_written) options.frame_written(index, root.string(), entry);
+          if (options.frame_written) {
+            GrayImage written;  // what ReadGrayImage returns for the file just written
+            written.width = image.width;
+            written.height = image.height;
+            written.bits = stored.bits <= 8 ? 8 : 16;
+            written.values = std::move(stored.values);  // written: not needed here any more
+            options.frame_written(index, root.string(), entry, written);
+          }
         };
         if (options.threads == 1) {
           job();

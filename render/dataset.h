@@ -16,6 +16,7 @@
 #include <string>
 
 #include "io/dataset_file.h"
+#include "io/image_io.h"
 #include "io/output_dir.h"
 #include "render/renderer.h"
 
@@ -30,14 +31,17 @@ struct DatasetOptions {
   double encoder_noise_m = 0.0;  // encoder readings = true + uniform noise in [-e, e]
   OutputOptions output{"--out", "render", false, {}};  // the output folder's rules (io/output_dir.h)
   // For a caller that reads frames while the rest still render (`sgcal run`
-  // detects them meanwhile). frame_written(index, root_dir, entry) is called
-  // once per frame, from a worker thread and in any order, as soon as the
-  // frame's image and truth are on disk under root_dir (the staging folder;
-  // index = the frame's place in the manifest). before_commit() is called
+  // detects them meanwhile). frame_written(index, root_dir, entry, image) is
+  // called once per frame, from a worker thread and in any order, as soon as
+  // the frame's image and truth are on disk under root_dir (the staging
+  // folder; index = the frame's place in the manifest); `image` holds the
+  // pixels as ReadGrayImage gives them back from the file (bits 8 or 16,
+  // valid during the call), so the caller need not decode the file again. before_commit() is called
   // once, after the last frame_written and before the staging folder becomes
   // out_dir: whatever reads the staged files must be done when it returns.
   // It is not called when rendering fails. Both may be empty.
-  std::function<void(std::size_t index, const std::string& root_dir, const DatasetEntry& entry)> frame_written;
+  std::function<void(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, const GrayImage& image)>
+      frame_written;
   std::function<void()> before_commit;
   std::string Validate() const;  // empty when usable
 };

@@ -28,7 +28,8 @@ struct FrameInput {
   bool grey_at_file_depth = false;  // scaled by the file's own bit depth (the frame JSON says no other)
 };
 
-FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry, const Scene& scene) {
+FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry, const Scene& scene,
+                     const GrayImage* pixels = nullptr) {
   FrameInput in;
   const std::string frame_path = manifest.Path(entry.frame);
   in.info = ReadFrameInfo(frame_path);
@@ -40,7 +41,9 @@ FrameInput ReadFrame(const DatasetManifest& manifest, const DatasetEntry& entry,
   in.camera = *nominal;
   in.camera.intrinsics = in.info.intrinsics;
   const std::string image_path = manifest.Path(entry.image);
-  const GrayImage image = ReadGrayImage(image_path);
+  GrayImage read;
+  if (!pixels) read = ReadGrayImage(image_path);
+  const GrayImage& image = pixels ? *pixels : read;
   const PinholeIntrinsics& k = in.camera.intrinsics;
   if (image.width != k.width || image.height != k.height)
     throw InputError(image_path, "size", fmt::format("{}x{} (camera '{}')", k.width, k.height, in.info.camera_name),
@@ -192,8 +195,9 @@ void CreateOverlayFolder(const DetectDatasetOptions& options) {
 }
 
 FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
-                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth) {
-  const FrameInput in = ReadFrame(dataset, entry, scene);
+                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth,
+                                    const GrayImage* pixels) {
+  const FrameInput in = ReadFrame(dataset, entry, scene, pixels);
   FrameObservation f = DetectFrame(entry, in, scene, options);
   if (grey_at_file_depth) *grey_at_file_depth = in.grey_at_file_depth ? in.grey : cv::Mat();
   return f;

@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 
 #include "io/dataset_file.h"
+#include "io/image_io.h"
 #include "io/observations.h"
 #include "scenes/scene.h"
 #include "vision/leg_detector.h"
@@ -51,11 +52,14 @@ DetectSummary DetectDataset(const DatasetManifest& dataset, const Scene& scene, 
 //    dataset's staging folder), from any thread; InputError as above; with
 //    grey_at_file_depth, also the image it read (grey levels 0..255, CV_32F,
 //    scaled by the file's bit depth; empty when the frame JSON gave another);
+//    with `pixels`, the image file's content already in memory (as
+//    ReadGrayImage returns it: WriteDataset's frame_written hands it over);
 //  - SaveDatasetObservations: the observations file of frames[f] =
 //    DetectDatasetFrame(dataset.frames[f]), the same bytes as DetectDataset.
 void CreateOverlayFolder(const DetectDatasetOptions& options);
 FrameObservation DetectDatasetFrame(const DatasetManifest& dataset, const DatasetEntry& entry, const Scene& scene,
-                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth = nullptr);
+                                    const DetectDatasetOptions& options, cv::Mat* grey_at_file_depth = nullptr,
+                                    const GrayImage* pixels = nullptr);
 DetectSummary SaveDatasetObservations(const DatasetManifest& dataset, std::vector<FrameObservation> frames,
                                       const DetectDatasetOptions& options, const std::string& out_json);
 

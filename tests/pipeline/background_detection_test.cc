@@ -1,7 +1,8 @@
 // Detection overlapped with rendering (pipeline/background_detection.h): the
-// frames detected while the dataset is still being written, in whatever order
-// the workers take them, give the bytes that `sgcal detect` writes for the
-// finished dataset, and the same truth summary; a frame's error is reported
+// frames detected while the dataset is still being written (from the pixels
+// in memory, or read back), in whatever order the workers take them, give the
+// bytes that `sgcal detect` writes for the finished dataset, and the same
+// truth summary; a frame's error is reported
 // with its file; a plot started early is made when told, and not otherwise.
 #include "pipeline/background_detection.h"
 
@@ -56,10 +57,14 @@ class BackgroundDetectionTest : public ::testing::Test {
     d.shots = 2;
     d.threads = 2;
     BackgroundDetection detection(*a_priori_, options_, /*score_against_truth=*/true);
-    d.frame_written = [&](size_t i, const std::string& root, const DatasetEntry& e) {
-      EXPECT_TRUE(fs::exists(fs::path(root) / e.image)) << e.image;
+    d.frame_written = [&](size_t i, const std::string& root, const DatasetEntry& e, const GrayImage& pixels) {
       EXPECT_TRUE(fs::exists(fs::path(root) / e.frame)) << e.frame;
-      detection.FrameWritten(i, root, e);
+      // The pixels handed over are the file's, as ReadGrayImage gives them back.
+      const GrayImage file = ReadGrayImage((fs::path(root) / e.image).string());
+      EXPECT_EQ(pixels.width, file.width);
+      EXPECT_EQ(pixels.bits, file.bits);
+      EXPECT_TRUE(pixels.values == file.values) << e.image;
+      detection.FrameWritten(i, root, e, pixels);
     };
     bool committed = false;
     d.before_commit = [&] {
