@@ -40,7 +40,7 @@ void BackgroundDetection::Stop() {
 }
 
 void BackgroundDetection::FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry,
-                                       GrayImage pixels) {
+                                       GrayImage&& pixels) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const bool keep = !pixels.values.empty() && queued_with_pixels_ < kFramesKeptInMemory;
@@ -48,6 +48,12 @@ void BackgroundDetection::FrameWritten(std::size_t index, const std::string& roo
     queue_.push_back(Job{index, root_dir, entry, keep ? std::move(pixels) : GrayImage{}});
   }
   wake_.notify_one();
+}
+
+void BackgroundDetection::PopLocked(Job* job) {
+  *job = std::move(queue_.front());
+  queue_.pop_front();
+  queued_with_pixels_ -= !job->pixels.values.empty();
 }
 
 void BackgroundDetection::Process(const Job& job) {
@@ -80,9 +86,7 @@ void BackgroundDetection::IdleWorker() {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return finishing_ || !queue_.empty(); });
       if (finishing_) return;
-      job = std::move(queue_.front());
-      queue_.pop_front();
-      queued_with_pixels_ -= !job.pixels.values.empty();
+      PopLocked(&job);
     }
     Process(job);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -112,9 +116,7 @@ void BackgroundDetection::Finish() {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         if (queue_.empty()) return;
-        job = std::move(queue_.front());
-        queue_.pop_front();
-        queued_with_pixels_ -= !job.pixels.values.empty();
+        PopLocked(&job);
       }
       Process(job);
     }
@@ -127,28 +129,19 @@ void BackgroundDetection::Finish() {
     if (w.joinable()) w.join();
 }
 
-std::vector<FrameObservation> BackgroundDetection::Observations(std::size_t frames) {
+BackgroundDetection::Results BackgroundDetection::Take(std::size_t frames) {
   std::lock_guard<std::mutex> lock(mutex_);
-  SGCAL_CHECK(results_.size() == frames, "every frame handed over and done before Observations()");
-  std::vector<FrameObservation> out;
-  out.reserve(frames);
+  SGCAL_CHECK(results_.size() == frames, "every frame handed over and done before Take()");
+  Results out;
+  out.observations.reserve(frames);
+  if (score_against_truth_) out.truth.reserve(frames);
   for (auto& [index, r] : results_) {
-    SGCAL_CHECK(index == out.size(), "frames handed over as 0..n-1");
+    SGCAL_CHECK(index == out.observations.size(), "frames handed over as 0..n-1");
     if (r.error) std::rethrow_exception(r.error);
-    out.push_back(std::move(r.observation));
+    out.observations.push_back(std::move(r.observation));
+    if (score_against_truth_) out.truth.push_back(std::move(r.truth));
   }
-  return out;
-}
-
-std::vector<DetectionTruthFrame> BackgroundDetection::Truth(std::size_t frames) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  SGCAL_CHECK(results_.size() == frames, "every frame handed over and done before Truth()");
-  std::vector<DetectionTruthFrame> out;
-  out.reserve(frames);
-  for (auto& [index, r] : results_) {
-    if (r.error) std::rethrow_exception(r.error);
-    out.push_back(std::move(r.truth));
-  }
+  results_.clear();
   return out;
 }
 

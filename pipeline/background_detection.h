@@ -52,18 +52,23 @@ class BackgroundDetection {
   // frame_written), is kept for the detector while few frames wait (at most
   // kFramesKeptInMemory, ~1.5 MB each), else the file is read back. Thread-
   // safe; any order.
-  void FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, GrayImage pixels = {});
+  void FrameWritten(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, GrayImage&& pixels = {});
   static constexpr int kFramesKeptInMemory = 16;
 
   // Blocks until every frame handed over is done: what is waiting goes to
   // options.threads workers of normal priority (the calling thread among
-  // them). A frame's error is kept for Observations(), not thrown here.
+  // them). A frame's error is kept for Take(), not thrown here.
   void Finish();
 
-  // After Finish(): the frames 0..frames-1 in order. Rethrows the first
-  // frame's error (in frame order); SGCAL_CHECK that every frame was handed over.
-  std::vector<FrameObservation> Observations(std::size_t frames);
-  std::vector<DetectionTruthFrame> Truth(std::size_t frames);
+  // After Finish(), once: the frames 0..frames-1 in order, with their shares
+  // of the truth summary (empty unless score_against_truth). Rethrows the
+  // first frame's error (in frame order); SGCAL_CHECK that every frame was
+  // handed over.
+  struct Results {
+    std::vector<FrameObservation> observations;
+    std::vector<DetectionTruthFrame> truth;
+  };
+  Results Take(std::size_t frames);
 
   int frames_in_background() const;  // frames the idle-class workers did (all but the last few, usually)
 
@@ -79,6 +84,7 @@ class BackgroundDetection {
     DetectionTruthFrame truth;
     std::exception_ptr error;
   };
+  void PopLocked(Job* job);  // the queue's front, mutex_ held
   void Process(const Job& job);
   void IdleWorker();
   void Stop();

@@ -165,7 +165,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   auto t0 = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point t_rendered;
   d.frame_written = [&detection](size_t index, const std::string& root, const DatasetEntry& entry,
-                                 const GrayImage& pixels) { detection.FrameWritten(index, root, entry, pixels); };
+                                 GrayImage&& pixels) { detection.FrameWritten(index, root, entry, std::move(pixels)); };
   d.before_commit = [&] {
     t_rendered = std::chrono::steady_clock::now();
     detection.Finish();  // the staged files are read before they move
@@ -176,13 +176,14 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
 
   WriteTextFileAtomic(File(out_dir, "a_priori.yaml"), SceneToYaml(a_priori));
   const DatasetManifest dataset = ReadDatasetManifest(File(out_dir, "dataset"));
-  r.detected = SaveDatasetObservations(dataset, detection.Observations(dataset.frames.size()), det,
+  BackgroundDetection::Results detected = detection.Take(dataset.frames.size());
+  r.detected = SaveDatasetObservations(dataset, std::move(detected.observations), det,
                                        File(out_dir, "observations.json"));
   r.detect_s = Seconds(t_rendered);  // the part the render did not hide
   r.detected.seconds = r.detect_s;
   LogInfo("run: detected {} frames, {}/{} legs measured: {} of the frames while rendering, the rest in {:.1f} s after it",
           r.detected.frames, r.detected.legs_ok, r.detected.legs, detection.frames_in_background(), r.detect_s);
-  const DetectionTruthSummary against_truth = SumDetectionTruth(detection.Truth(dataset.frames.size()));
+  const DetectionTruthSummary against_truth = SumDetectionTruth(detected.truth);
   LogInfo("run: detection {}", against_truth.BriefReport());
 
   // 3. Calibrate with each method (the first one is the report's), 4. evaluate against the truth.

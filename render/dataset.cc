@@ -145,7 +145,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
             written.height = image.height;
             written.bits = stored.bits <= 8 ? 8 : 16;
             written.values = std::move(stored.values);  // written: not needed here any more
-            options.frame_written(index, root.string(), entry, written);
+            options.frame_written(index, root.string(), entry, std::move(written));
           }
         };
         if (options.threads == 1) {

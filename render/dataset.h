@@ -35,12 +35,12 @@ struct DatasetOptions {
   // called once per frame, from a worker thread and in any order, as soon as
   // the frame's image and truth are on disk under root_dir (the staging
   // folder; index = the frame's place in the manifest); `image` holds the
-  // pixels as ReadGrayImage gives them back from the file (bits 8 or 16,
-  // valid during the call), so the caller need not decode the file again. before_commit() is called
+  // pixels as ReadGrayImage gives them back from the file (bits 8 or 16;
+  // the caller may keep them), so it need not decode the file again. before_commit() is called
   // once, after the last frame_written and before the staging folder becomes
   // out_dir: whatever reads the staged files must be done when it returns.
   // It is not called when rendering fails. Both may be empty.
-  std::function<void(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, const GrayImage& image)>
+  std::function<void(std::size_t index, const std::string& root_dir, const DatasetEntry& entry, GrayImage&& image)>
       frame_written;
   std::function<void()> before_commit;
   std::string Validate() const;  // empty when usable

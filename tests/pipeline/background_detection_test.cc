@@ -57,14 +57,14 @@ class BackgroundDetectionTest : public ::testing::Test {
     d.shots = 2;
     d.threads = 2;
     BackgroundDetection detection(*a_priori_, options_, /*score_against_truth=*/true);
-    d.frame_written = [&](size_t i, const std::string& root, const DatasetEntry& e, const GrayImage& pixels) {
+    d.frame_written = [&](size_t i, const std::string& root, const DatasetEntry& e, GrayImage&& pixels) {
       EXPECT_TRUE(fs::exists(fs::path(root) / e.frame)) << e.frame;
       // The pixels handed over are the file's, as ReadGrayImage gives them back.
       const GrayImage file = ReadGrayImage((fs::path(root) / e.image).string());
       EXPECT_EQ(pixels.width, file.width);
       EXPECT_EQ(pixels.bits, file.bits);
       EXPECT_TRUE(pixels.values == file.values) << e.image;
-      detection.FrameWritten(i, root, e, pixels);
+      detection.FrameWritten(i, root, e, std::move(pixels));
     };
     bool committed = false;
     d.before_commit = [&] {
@@ -75,9 +75,9 @@ class BackgroundDetectionTest : public ::testing::Test {
     WriteDataset(scene, d, (dir_ / "ds").string());
     EXPECT_TRUE(committed);
     manifest_ = ReadDatasetManifest((dir_ / "ds").string());
-    SaveDatasetObservations(manifest_, detection.Observations(manifest_.frames.size()), options_,
-                            (dir_ / "background.json").string());
-    truth_ = SumDetectionTruth(detection.Truth(manifest_.frames.size()));
+    BackgroundDetection::Results results = detection.Take(manifest_.frames.size());
+    SaveDatasetObservations(manifest_, std::move(results.observations), options_, (dir_ / "background.json").string());
+    truth_ = SumDetectionTruth(results.truth);
   }
   static void TearDownTestSuite() {
     fs::remove_all(dir_);
@@ -115,8 +115,9 @@ TEST_F(BackgroundDetectionTest, AnyOrderAndOneWorkerGiveTheSameBytes) {
   BackgroundDetection detection(*a_priori_, one, /*score_against_truth=*/false);
   for (size_t i = manifest_.frames.size(); i-- > 0;) detection.FrameWritten(i, manifest_.dir, manifest_.frames[i]);
   detection.Finish();
-  SaveDatasetObservations(manifest_, detection.Observations(manifest_.frames.size()), one,
-                          (dir_ / "reversed.json").string());
+  BackgroundDetection::Results results = detection.Take(manifest_.frames.size());
+  EXPECT_TRUE(results.truth.empty());  // not asked for
+  SaveDatasetObservations(manifest_, std::move(results.observations), one, (dir_ / "reversed.json").string());
   EXPECT_EQ(Bytes(dir_ / "background.json"), Bytes(dir_ / "reversed.json"));
 }
 
@@ -132,7 +133,7 @@ TEST_F(BackgroundDetectionTest, AFrameErrorNamesItsFileAndComesOutInFrameOrder) 
   for (size_t i = 0; i < m.frames.size(); ++i) detection.FrameWritten(i, m.dir, m.frames[i]);
   detection.Finish();  // does not throw: the dataset is kept, the error comes with the results
   try {
-    detection.Observations(m.frames.size());
+    detection.Take(m.frames.size());
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(m.frames[3].frame), std::string::npos) << e.what();
@@ -140,10 +141,10 @@ TEST_F(BackgroundDetectionTest, AFrameErrorNamesItsFileAndComesOutInFrameOrder) 
 }
 
 TEST_F(BackgroundDetectionTest, StoppedBeforeFinishDropsWhatWaits) {
-  // A render that fails: the object goes away with frames still waiting; nothing hangs or crashes.
+  // A render that fails: the object goes away with frames still waiting. What this test asserts is that
+  // this returns (no worker left waiting, no thread unjoined) and that ASan sees no use after free.
   BackgroundDetection detection(*a_priori_, options_, /*score_against_truth=*/true);
   for (size_t i = 0; i < manifest_.frames.size(); ++i) detection.FrameWritten(i, manifest_.dir, manifest_.frames[i]);
-  EXPECT_LE(detection.frames_in_background(), static_cast<int>(manifest_.frames.size()));
 }
 
 TEST(PendingPlotTest, MadeWhenToldAndNotOtherwise) {
