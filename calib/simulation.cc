@@ -12,6 +12,7 @@
 #include "calib/evaluation.h"
 #include "scenes/leg_projection.h"
 #include "scenes/errors.h"
+#include "scenes/joint_clearance.h"
 #include "scenes/parallel.h"
 #include "scenes/pose_plan.h"
 #include "scenes/random.h"
@@ -138,7 +139,7 @@ LegAxisObservation NoisyAxis(int leg, const Vec3& A, const Vec3& u, double leg_l
 // noise, each observed leg through NoisyAxis.
 ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& poses, const SimulationOptions& o,
                                   Rng& axis_rng, Rng& enc_rng, bool noisy = true,
-                                  const std::vector<std::array<Vec3, 12>>* clearance = nullptr) {
+                                  const std::vector<JointOffsets>* clearance = nullptr) {
   const Platform& truth = scene.platform;
   const double angle_unit = o.reading == AngleReading::kDegrees ? std::numbers::pi / 180.0 : 1.0;
   const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
@@ -148,18 +149,11 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
     const Camera& cam = scene.cameras[c];
     const Iso3 T_camera_base = cam.T_camera_base();
     for (size_t k = 0; k < poses.size(); ++k) {
-      LegState legs = InverseKinematics(truth, poses[k]);
+      // With clearance, the joint centres of this pose are displaced (scenes/joint_clearance.h).
+      const Platform as_posed = clearance ? DisplacedPlatform(truth, poses[k], (*clearance)[k]) : truth;
+      const LegState legs = InverseKinematics(as_posed, poses[k]);
       PerLeg<Vec3> A_base;
-      for (int j = 0; j < 6; ++j) A_base[static_cast<size_t>(j)] = truth.A_in_base(j);
-      if (clearance) {  // the displaced joint centres of this pose (A_j: offset j, B_j: offset 6 + j)
-        for (size_t j = 0; j < 6; ++j) {
-          A_base[j] += (*clearance)[k][j];
-          const Vec3 B = poses[k] * truth.B_in_effector(static_cast<int>(j)) + (*clearance)[k][6 + j];
-          legs.length_m[j] = (B - A_base[j]).norm();
-          legs.u_in_base[j] = (B - A_base[j]) / legs.length_m[j];
-          legs.encoder_m[j] = legs.length_m[j] - truth.q0_m(static_cast<int>(j));
-        }
-      }
+      for (int j = 0; j < 6; ++j) A_base[static_cast<size_t>(j)] = as_posed.A_in_base(j);
       for (int shot = 0; shot < o.shots; ++shot) {
         FrameObservation f;
         f.id = fmt::format("{}_p{:03d}_s{}", cam.name, k, shot);
@@ -204,19 +198,10 @@ TrialResult RunTrial(const Scene& scene, std::uint64_t seed, int trial, const Si
     const std::vector<Iso3> poses = ResolvePosePlan(truth, scene.pose_plan, TrialSeed(seed, kPoseStream, trial));
     Rng axis_rng(TrialSeed(seed, kAxisNoiseStream, trial), 0);
     Rng enc_rng(TrialSeed(seed, kEncoderStream, trial), 0);
-    std::vector<std::array<Vec3, 12>> clearance;
+    std::vector<JointOffsets> clearance;
     if (o.joint_clearance_m > 0.0) {
       Rng clearance_rng(TrialSeed(seed, kClearanceStream, trial), 0);
-      for (size_t k = 0; k < poses.size(); ++k) {
-        std::array<Vec3, 12> offsets;
-        for (Vec3& v : offsets) {
-          do {  // uniform in the unit ball, by rejection
-            v = Vec3(clearance_rng.Uniform(-1.0, 1.0), clearance_rng.Uniform(-1.0, 1.0), clearance_rng.Uniform(-1.0, 1.0));
-          } while (v.squaredNorm() > 1.0);
-          v *= o.joint_clearance_m;
-        }
-        clearance.push_back(offsets);
-      }
+      for (size_t k = 0; k < poses.size(); ++k) clearance.push_back(DrawJointOffsets(clearance_rng, o.joint_clearance_m));
     }
     r.observations = InjectObservations(scene, poses, o, axis_rng, enc_rng, true, clearance.empty() ? nullptr : &clearance);
     const auto grouped = GroupByPose(r.observations, o.calibration.axis_point, "simulated observations");

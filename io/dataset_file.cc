@@ -23,6 +23,11 @@ DatasetManifest ReadDatasetManifest(const std::string& dataset_dir) {
   const JsonReader r{path};
   if (r.Has(root, "seed") && root["seed"].is_number_unsigned()) m.seed = root["seed"].get<std::uint64_t>();
   m.scene = r.Has(root, "scene") ? r.String(root["scene"], "scene") : "scene.yaml";
+  if (r.Has(root, "joint_clearance_m")) {
+    m.joint_clearance_m = r.Number(root["joint_clearance_m"], "joint_clearance_m");
+    if (!(m.joint_clearance_m >= 0.0))
+      throw InputError(path, "joint_clearance_m", "a clearance >= 0 m", ShortJson(root["joint_clearance_m"]));
+  }
   const json& frames = r.Get(root, "frames", "");
   if (!frames.is_array()) throw InputError(path, "frames", "a list", ShortJson(frames, 40));
   for (size_t f = 0; f < frames.size(); ++f) {
@@ -62,7 +67,10 @@ json DatasetManifestJson(const DatasetManifest& m) {
       if (!field->empty()) entry[key] = *field;
     frames.push_back(entry);
   }
-  return {{"format", "sgcal-dataset"}, {"version", 1}, {"seed", m.seed}, {"scene", m.scene}, {"frames", frames}};
+  json out = {{"format", "sgcal-dataset"}, {"version", 1}, {"seed", m.seed}, {"scene", m.scene}};
+  if (m.joint_clearance_m > 0.0) out["joint_clearance_m"] = m.joint_clearance_m;
+  out["frames"] = frames;
+  return out;
 }
 
 FrameInfo ReadFrameInfo(const std::string& path) {

@@ -48,6 +48,7 @@ struct DatasetManifest {
   std::string dir;     // the dataset folder, as given
   std::uint64_t seed = 0;
   std::string scene;   // the scene file beside the manifest ("scene.yaml")
+  double joint_clearance_m = 0.0;  // rendered with joint clearance (render/dataset.h); written only when > 0
   std::vector<DatasetEntry> frames;
   std::string manifest_path() const;
   std::string Path(const std::string& relative) const;  // dir / relative

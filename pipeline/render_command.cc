@@ -28,7 +28,7 @@ struct RenderArgs {
   std::string format = "png";
   bool exr = false, depth = false, masks = false;
   int threads = 2;
-  double encoder_noise_um = 0.0;
+  double encoder_noise_um = 0.0, joint_clearance_um = 0.0;
   bool force = false;
 };
 
@@ -48,6 +48,7 @@ void RunRender(const RenderArgs& a) {
   o.exr = a.exr;
   o.threads = a.threads;
   o.encoder_noise_m = a.encoder_noise_um * 1e-6;
+  o.joint_clearance_m = a.joint_clearance_um * 1e-6;
   o.output = OutputOptions{"--out", "render", a.force, {a.scene_file}};
   LogInfo("rendering scene '{}' ({} cameras, pose plan {}, seed {}) into {}", scene.name, scene.cameras.size(),
           ToString(scene.pose_plan.kind), scene.seed, a.out);
@@ -98,6 +99,10 @@ void AddRenderCommand(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um,
                   "Uniform noise on the encoder readings, half-width in micrometres (default 0)")
+      ->check(CLI::Range(0.0, 9999.0));
+  cmd->add_option("--joint-clearance-um", a->joint_clearance_um,
+                  "Joint clearance: every joint centre moves within a ball of this radius (um) from pose to pose; "
+                  "images, truth and encoder readings follow it (default 0)")
       ->check(CLI::Range(0.0, 9999.0));
   cmd->callback([a] { RunRender(*a); });
 }

@@ -28,7 +28,7 @@ struct RunArgs {
       methods = "ml,paper";
   std::optional<std::uint64_t> seed;
   int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10;
-  double perturbation_mm = 2.0, encoder_noise_um = 3.0, expect_tolerance = 0.10;
+  double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10;
   bool overlays = false, force = false, width_rescue = false, edge_samples_given = false;
 };
 
@@ -56,6 +56,7 @@ void RunRun(const RunArgs& a) {
   o.accuracy_poses = a.accuracy_poses;
   o.perturbation_m = a.perturbation_mm * 1e-3;
   o.encoder_noise_m = a.encoder_noise_um * 1e-6;
+  o.joint_clearance_m = a.joint_clearance_um * 1e-6;
   o.overlays = a.overlays;
   o.scene_file = a.scene_file;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
@@ -149,6 +150,10 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--perturbation-mm", a->perturbation_mm, "Half-width of the uniform a priori error per parameter (default 2)")
       ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--encoder-noise-um", a->encoder_noise_um, "Uniform encoder noise half-width (default 3)")
+      ->check(CLI::Range(0.0, 9999.0));
+  cmd->add_option("--joint-clearance-um", a->joint_clearance_um,
+                  "Render joint clearance: every joint centre moves within a ball of this radius (um) from pose to "
+                  "pose (default 0); the joint-clearance test's verdicts are printed")
       ->check(CLI::Range(0.0, 9999.0));
   cmd->add_option("--accuracy-poses", a->accuracy_poses, "Random poses for dX, dE (default 10)")->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", a->threads, "Worker threads (default 2); results do not depend on it")->check(CLI::Range(1, 64));

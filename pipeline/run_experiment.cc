@@ -1,5 +1,6 @@
 #include "pipeline/run_experiment.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -95,6 +96,8 @@ std::string RunExperimentOptions::Validate() const {
   if (std::string e = perturbation.Validate(); !e.empty()) return "perturbation: " + e;
   if (!(encoder_noise_m >= 0.0 && encoder_noise_m < 0.01))
     return fmt::format("encoder noise: expected in [0, 0.01) m, got {}", encoder_noise_m);
+  if (!(joint_clearance_m >= 0.0 && joint_clearance_m < 0.01))
+    return fmt::format("joint clearance: expected in [0, 0.01) m, got {}", joint_clearance_m);
   return "";
 }
 
@@ -120,6 +123,23 @@ std::string RunExperimentResult::BriefReport() const {
   for (const RunMethodResult& m : methods)
     if (m.ok)
       s += fmt::format("{:<6} verdict (no truth needed): {}\n", ToString(m.method), m.check.Verdict());
+  // The joint-clearance test, per method; methods with the same verdicts share a line (both run eq. 6's fits on
+  // the same observations).
+  std::vector<std::pair<std::string, std::string>> clearance_lines;  // methods, verdicts
+  for (const RunMethodResult& m : methods) {
+    if (!m.ok || m.calibration.clearance.empty()) continue;
+    int flagged = 0;
+    std::string which;
+    for (const JointClearanceTest& t : m.calibration.clearance)
+      if (t.clearance) which += fmt::format("{}A{} (p = {:.2g})", flagged++ ? ", " : ": ", t.leg, t.p_value);
+    std::string verdict = fmt::format("joint-clearance test (eq. 6 distances, chi^2): {} of {} base joints flagged{}",
+                                      flagged, m.calibration.clearance.size(), which);
+    if (!clearance_lines.empty() && clearance_lines.back().second == verdict)
+      clearance_lines.back().first += fmt::format(", {}", ToString(m.method));
+    else
+      clearance_lines.emplace_back(ToString(m.method), std::move(verdict));
+  }
+  for (const auto& [names, verdict] : clearance_lines) s += fmt::format("{:<6} {}\n", names, verdict);
   s += "(paper, section 4.3.3: dX 1 -> 0.08 mm, dE 0.12 -> 0.018 rad)\n";
   s += fmt::format("legs measured {}/{}; render {:.1f} s, detect {:.1f} s after it, calibrate {:.2f} s, total {:.1f} s\n",
                    detected.legs_ok, detected.legs, render_s, detect_s, calibrate_s, total_s);
@@ -161,6 +181,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   d.shots = o.shots;
   d.threads = o.threads;
   d.encoder_noise_m = o.encoder_noise_m;
+  d.joint_clearance_m = o.joint_clearance_m;
   d.output = OutputOptions{"--out", "render", false, {}};  // inside the run's own (staged) folder
   auto t0 = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point t_rendered;
@@ -201,6 +222,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"edge_samples", o.edge_samples},
               {"perturbation_m", o.perturbation_m},
               {"encoder_noise_m", o.encoder_noise_m},
+              {"joint_clearance_m", o.joint_clearance_m},
               {"detection", {{"frames", r.detected.frames}, {"legs", r.detected.legs}, {"legs_ok", r.detected.legs_ok}}},
               {"detection_truth", against_truth.ToJson()}};
   t0 = std::chrono::steady_clock::now();

@@ -47,6 +47,7 @@ struct RunExperimentOptions {
   int accuracy_poses = 10;
   double perturbation_m = 2e-3;
   double encoder_noise_m = 3e-6;
+  double joint_clearance_m = 0.0;  // rendered joint clearance (DatasetOptions::joint_clearance_m); 0: none
   bool overlays = false;  // Figure 4-style overlays into out_dir/overlays
   std::string scene_file;  // for messages only: where `scene` came from (empty: built in)
   std::string Validate() const;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <future>
 #include <deque>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "io/output_dir.h"
 #include "render/sensor_model.h"
 #include "scenes/errors.h"
+#include "scenes/joint_clearance.h"
 #include "scenes/kinematics.h"
 #include "scenes/random.h"
 #include "scenes/scene_yaml.h"
@@ -38,6 +40,8 @@ std::string DatasetOptions::Validate() const {
   if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
   if (!(encoder_noise_m >= 0.0 && encoder_noise_m < 0.01))
     return fmt::format("encoder_noise_m: expected in [0, 0.01), got {}", encoder_noise_m);
+  if (!(joint_clearance_m >= 0.0 && joint_clearance_m < 0.01))
+    return fmt::format("joint_clearance_m: expected in [0, 0.01), got {}", joint_clearance_m);
   return "";
 }
 
@@ -74,6 +78,7 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   DatasetManifest manifest;
   manifest.seed = scene.seed;
   manifest.scene = "scene.yaml";
+  manifest.joint_clearance_m = options.joint_clearance_m;
   std::deque<std::future<void>> pending;  // sensor model + encoding, overlapped with rendering
   auto drain = [&](size_t keep) {
     while (pending.size() > keep) {
@@ -85,15 +90,23 @@ DatasetSummary WriteDataset(const Scene& scene, const DatasetOptions& options, c
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
     for (size_t k = 0; k < poses.size(); ++k) {
-      RenderedImage image = RenderCameraImage(renderer, scene, cam, poses[k]);
-      const LegState legs = InverseKinematics(scene.platform, poses[k]);
+      // The platform as it stands at this pose: with clearance, its joint centres displaced.
+      std::optional<Scene> displaced;
+      if (options.joint_clearance_m > 0.0) {
+        displaced = scene;
+        displaced->platform = DisplacedPlatform(
+            scene.platform, poses[k], DatasetJointOffsets(scene.seed, static_cast<int>(k), options.joint_clearance_m));
+      }
+      const Scene& posed = displaced ? *displaced : scene;
+      RenderedImage image = RenderCameraImage(renderer, posed, cam, poses[k]);
+      const LegState legs = InverseKinematics(posed.platform, poses[k]);
       for (int shot = 0; shot < options.shots; ++shot) {
         PerLeg<double> readings = legs.encoder_m;
         if (options.encoder_noise_m > 0.0) {
           Rng rng(scene.seed, kEncoderStream ^ Mix64(k * 1000 + static_cast<std::uint64_t>(shot)));
           for (double& q : readings) q += rng.Uniform(-options.encoder_noise_m, options.encoder_noise_m);
         }
-        const FrameTruth truth = ComputeFrameTruth(scene, static_cast<int>(c), static_cast<int>(k), shot, poses[k], readings);
+        const FrameTruth truth = ComputeFrameTruth(posed, static_cast<int>(c), static_cast<int>(k), shot, poses[k], readings);
         for (const LegTruth& l : truth.legs) summary.legs_in_view += l.in_view;
         summary.legs_total += 6;
         const std::string image_rel = fmt::format("images/{}/p{:03d}_s{}{}", cam.name, k, shot, ext);

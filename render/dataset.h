@@ -29,6 +29,10 @@ struct DatasetOptions {
   bool exr = false;              // also the linear luminance as 32-bit float EXR
   int threads = 2;               // sensor + encoding workers; the bytes do not depend on it
   double encoder_noise_m = 0.0;  // encoder readings = true + uniform noise in [-e, e]
+  // Joint clearance (scenes/joint_clearance.h): at each pose every joint centre is displaced within a ball of
+  // this radius (seeded by the scene's seed and the pose, the same for every placement and shot); the images,
+  // the truth (A_camera, B_camera, leg lengths) and the encoder readings follow the displaced centres. 0: none.
+  double joint_clearance_m = 0.0;
   OutputOptions output{"--out", "render", false, {}};  // the output folder's rules (io/output_dir.h)
   // For a caller that reads frames while the rest still render (`sgcal run`
   // detects them meanwhile). frame_written(index, root_dir, entry, image) is

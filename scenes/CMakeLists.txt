@@ -5,6 +5,7 @@ add_library(sgcal_scenes
   errors.cc
   geometry.cc
   identification.cc
+  joint_clearance.cc
   kinematics.cc
   leg_projection.cc
   parallel.cc

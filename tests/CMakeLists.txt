@@ -15,7 +15,7 @@ endfunction()
 
 sgcal_part_tests(scenes LIBS sgcal_scenes SOURCES
   scenes/camera_test.cc scenes/geometry_test.cc scenes/identification_test.cc scenes/kinematics_test.cc
-  scenes/leg_projection_test.cc scenes/outline_visibility_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/pose_plan_test.cc
+  scenes/leg_projection_test.cc scenes/outline_visibility_test.cc scenes/parallel_test.cc scenes/perturbation_test.cc scenes/joint_clearance_test.cc scenes/pose_plan_test.cc
   scenes/random_test.cc scenes/scene_yaml_test.cc scenes/dataset_spec_test.cc)
 sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_test.cc io/observations_test.cc io/output_dir_test.cc)
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES
@@ -176,7 +176,7 @@ if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
            ${CMAKE_CURRENT_SOURCE_DIR}/data/small-run.yaml ${CMAKE_CURRENT_BINARY_DIR}/kill_resume 7)
 endif()
 
-# The catalogue of bad inputs (tests/bad_inputs/catalogue.tsv, 215 cases): exit code, message, inputs unchanged,
+# The catalogue of bad inputs (tests/bad_inputs/catalogue.tsv, 219 cases): exit code, message, inputs unchanged,
 # nothing written outside each case's folder (about 2.5 min; not under the sanitizers).
 if(SGCAL_BUILD_RENDER AND NOT SGCAL_SANITIZE)
   add_test(NAME cli.bad_input_catalogue COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.py

@@ -13,7 +13,9 @@
 
 #include "render/ground_truth.h"
 #include "io/image_io.h"
+#include "io/dataset_file.h"
 #include "scenes/errors.h"
+#include "scenes/joint_clearance.h"
 #include "scenes/kinematics.h"
 #include "scenes/scene_yaml.h"
 #include "tests/test_util.h"
@@ -147,6 +149,63 @@ TEST_F(RenderDatasetTest, ManifestAndTruthFollowTheConventions) {
   // The saved scene rebuilds the dataset bit for bit.
   WriteDataset(LoadSceneFile((dir_ / "ds/scene.yaml").string()), o, (dir_ / "again").string());
   ExpectSameTree(dir_ / "ds", dir_ / "again");
+}
+
+// With joint clearance every frame's truth holds the displaced joint centres of its pose (the same for
+// every placement and shot), leg lengths and readings follow them, and the images change with them.
+TEST_F(RenderDatasetTest, JointClearanceMovesTheTruthTheReadingsAndTheImages) {
+  const Scene scene = SmallScene();
+  DatasetOptions o;
+  o.render.shading = Shading::kFlat;
+  o.shots = 2;
+  WriteDataset(scene, o, (dir_ / "none").string());
+  const double c = 0.5e-3;
+  o.joint_clearance_m = c;
+  WriteDataset(scene, o, (dir_ / "loose").string());
+  const auto manifest = nlohmann::json::parse(ReadAll(dir_ / "loose/manifest.json"));
+  EXPECT_EQ(manifest["joint_clearance_m"].get<double>(), c);
+  EXPECT_FALSE(nlohmann::json::parse(ReadAll(dir_ / "none/manifest.json")).contains("joint_clearance_m"));
+  EXPECT_EQ(ReadDatasetManifest((dir_ / "loose").string()).joint_clearance_m, c);
+  int frames = 0;
+  double largest_move_m = 0.0;
+  for (const auto& f : manifest["frames"]) {
+    const auto t = nlohmann::json::parse(ReadAll(dir_ / "loose" / f["truth"].get<std::string>()));
+    const auto t0 = nlohmann::json::parse(ReadAll(dir_ / "none" / f["truth"].get<std::string>()));
+    Iso3 T = Iso3::Identity(), T_cb = Iso3::Identity();
+    for (int r = 0; r < 4; ++r)
+      for (int col = 0; col < 4; ++col) {
+        T.matrix()(r, col) = t["T_base_effector"][r][col];
+        T_cb.matrix()(r, col) = t["T_camera_base"][r][col];
+      }
+    EXPECT_EQ(t["T_base_effector"], t0["T_base_effector"]);  // the commanded pose is the same
+    const JointOffsets off = DatasetJointOffsets(scene.seed, t["pose_index"].get<int>(), c);
+    for (int j = 0; j < 6; ++j) {
+      const size_t J = static_cast<size_t>(j);
+      const Vec3 A = scene.platform.A_in_base(j) + off[J], B = T * scene.platform.B_in_effector(j) + off[6 + J];
+      const auto& leg = t["legs"][J];
+      const Vec3 A_camera(leg["A_camera"][0], leg["A_camera"][1], leg["A_camera"][2]);
+      const Vec3 B_camera(leg["B_camera"][0], leg["B_camera"][1], leg["B_camera"][2]);
+      EXPECT_NEAR((A_camera - T_cb * A).norm(), 0.0, 1e-12);
+      EXPECT_NEAR((B_camera - T_cb * B).norm(), 0.0, 1e-12);
+      EXPECT_NEAR(t["leg_lengths"][J].get<double>(), (B - A).norm(), 1e-12);
+      EXPECT_NEAR(t["encoder_readings"][J].get<double>(), (B - A).norm() - scene.platform.q0_m(j), 1e-12);
+      const Vec3 A0(t0["legs"][J]["A_camera"][0], t0["legs"][J]["A_camera"][1], t0["legs"][J]["A_camera"][2]);
+      EXPECT_LE((A_camera - A0).norm(), c * (1.0 + 1e-9));
+      largest_move_m = std::max(largest_move_m, (A_camera - A0).norm());
+    }
+    EXPECT_FALSE(ReadAll(dir_ / "loose" / f["image"].get<std::string>()) ==
+                 ReadAll(dir_ / "none" / f["image"].get<std::string>()))
+        << f["image"];
+    ++frames;
+  }
+  EXPECT_EQ(frames, 12);
+  EXPECT_GT(largest_move_m, 0.5 * c);
+  // Same seed, same bytes.
+  WriteDataset(scene, o, (dir_ / "again").string());
+  ExpectSameTree(dir_ / "loose", dir_ / "again");
+  o.joint_clearance_m = 0.02;
+  EXPECT_THROW(WriteDataset(scene, o, (dir_ / "too_loose").string()), InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "too_loose"));
 }
 
 TEST_F(RenderDatasetTest, TiffExrDepthAndMasksCarryWhatTheySay) {
