@@ -146,9 +146,10 @@ PoseSelectionResult SelectPoses(const Scene& scene, std::uint64_t seed, const Po
       ++r.exchanges;
       improved = true;
     }
-    if (progress) progress(o.count + pass + 1, total_steps);
+    if (progress && o.count + pass + 1 < total_steps) progress(o.count + pass + 1, total_steps);
     if (!improved) break;
   }
+  if (progress) progress(total_steps, total_steps);  // the exchange passes left are not needed
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(n, n);
   for (int c : chosen) {
     r.poses.push_back(candidates[static_cast<size_t>(c)]);

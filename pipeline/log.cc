@@ -44,15 +44,15 @@ void LogLine(LogLevel level, const std::string& line) {
   std::fprintf(stderr, "sgcal: %s\n", line.c_str());
 }
 
-std::function<void(int, int)> FrameProgress(const std::string& verb) {
+std::function<void(int, int)> FrameProgress(const std::string& verb, const std::string& unit) {
   const bool terminal = isatty(fileno(stderr)) != 0;
-  return [verb, terminal](int done, int total) {
+  return [verb, unit, terminal](int done, int total) {
     if (GetLogLevel() < LogLevel::kInfo) return;
     if (terminal) {
-      std::fprintf(stderr, "\rsgcal: %s %d/%d frames", verb.c_str(), done, total);
+      std::fprintf(stderr, "\rsgcal: %s %d/%d %s", verb.c_str(), done, total, unit.c_str());
       if (done == total) std::fputc('\n', stderr);
     } else if (done == total || done % std::max(1, total / 10) == 0) {
-      std::fprintf(stderr, "sgcal: %s %d/%d frames\n", verb.c_str(), done, total);
+      std::fprintf(stderr, "sgcal: %s %d/%d %s\n", verb.c_str(), done, total, unit.c_str());
     }
   };
 }

@@ -39,8 +39,9 @@ class LogCapture {
 };
 
 // A progress callback (done, total) that rewrites one stderr line
-// "sgcal: <verb> done/total frames" at the info level; on a terminal only, so
-// logs of scripted runs stay clean (the summary line is always printed).
-std::function<void(int, int)> FrameProgress(const std::string& verb);
+// "sgcal: <verb> done/total <unit>" at the info level: on a terminal rewritten
+// in place; otherwise one line per tenth of the total, so that logs of
+// scripted runs stay short.
+std::function<void(int, int)> FrameProgress(const std::string& verb, const std::string& unit = "frames");
 
 }  // namespace sgcal

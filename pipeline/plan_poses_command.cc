@@ -36,7 +36,7 @@ void RunPlanPoses(const PlanPosesArgs& a) {
   const std::uint64_t seed = a.seed.value_or(scene.seed);
   LogInfo("plan-poses: {} of {} candidate poses of scene '{}' for the D-optimal ml bound (Table 1 in {}), seed {}",
           o.count, o.candidates, scene.name, a.reading, seed);
-  const PoseSelectionResult r = SelectPoses(scene, seed, o, FrameProgress("planned (greedy, exchange)"));
+  const PoseSelectionResult r = SelectPoses(scene, seed, o, FrameProgress("planned (greedy, exchange)", "steps"));
   PosePlan plan = scene.pose_plan;
   plan.kind = PosePlan::Kind::kExplicit;
   plan.poses.clear();
