@@ -19,9 +19,10 @@ namespace sgcal {
 namespace {
 
 // Eq. 5 for the camera-frame point x = rotated + t: h.x - eps R, with the
-// outline bias b moving the plane b|x| towards the axis.
+// outline bias b = systematic[0] moving the plane b|x| towards the axis and the
+// radius correction dR = systematic[1] moving it dR away from it.
 template <typename T>
-T PlaneResidual(const Vec3& h, const T* rotated, const T* t, double eps_R, const T& bias) {
+T PlaneResidual(const Vec3& h, const T* rotated, const T* t, double eps_R, const T* systematic) {
   T dot = T(0.0), d2 = T(0.0);
   for (int i = 0; i < 3; ++i) {
     const T x = rotated[i] + t[i];
@@ -29,29 +30,29 @@ T PlaneResidual(const Vec3& h, const T* rotated, const T* t, double eps_R, const
     d2 += x * x;
   }
   const T eps = T(eps_R > 0 ? 1.0 : -1.0);
-  return dot - eps_R + eps * bias * sqrt(d2);
+  return dot - eps_R - eps * systematic[1] + eps * systematic[0] * sqrt(d2);
 }
 
 }  // namespace
 
 template <typename T>
-bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, const T* bias, T* r) const {
+bool PlaneOnBaseJointResidual::operator()(const T* plate, const T* camera, const T* systematic, T* r) const {
   T a[3], ac[3];
   PairDistanceResidual::Joint(plate, joint_, a);
   ceres::AngleAxisRotatePoint(camera, a, ac);
-  r[0] = PlaneResidual(h_, ac, camera + 3, eps_R_, bias[0]) * w_;
+  r[0] = PlaneResidual(h_, ac, camera + 3, eps_R_, systematic) * w_;
   return true;
 }
 
 template <typename T>
-bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, const T* effector, const T* bias,
-                                              T* r) const {
+bool PlaneOnEffectorJointResidual::operator()(const T* plate, const T* camera, const T* effector,
+                                              const T* systematic, T* r) const {
   T b[3], bb[3], bc[3];
   PairDistanceResidual::Joint(plate, joint_, b);
   ceres::AngleAxisRotatePoint(effector, b, bb);
   for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
   ceres::AngleAxisRotatePoint(camera, bb, bc);
-  r[0] = PlaneResidual(h_, bc, camera + 3, eps_R_, bias[0]) * w_;
+  r[0] = PlaneResidual(h_, bc, camera + 3, eps_R_, systematic) * w_;
   return true;
 }
 
@@ -73,7 +74,7 @@ bool LegLengthResidual::operator()(const T* base_plate, const T* effector_plate,
 
 template <typename T>
 bool LegPlanesResidual::operator()(const T* base_plate, const T* effector_plate, const T* camera, const T* effector,
-                                   const T* bias, T* r) const {
+                                   const T* systematic, T* r) const {
   T a[3], ac[3], b[3], bb[3], bc[3];
   PairDistanceResidual::Joint(base_plate, joint_, a);
   ceres::AngleAxisRotatePoint(camera, a, ac);
@@ -81,8 +82,8 @@ bool LegPlanesResidual::operator()(const T* base_plate, const T* effector_plate,
   ceres::AngleAxisRotatePoint(effector, b, bb);
   for (int i = 0; i < 3; ++i) bb[i] += effector[3 + i];
   ceres::AngleAxisRotatePoint(camera, bb, bc);
-  const T raw[4] = {PlaneResidual(h_[0], ac, camera + 3, R_, bias[0]), PlaneResidual(h_[0], bc, camera + 3, R_, bias[0]),
-                    PlaneResidual(h_[1], ac, camera + 3, -R_, bias[0]), PlaneResidual(h_[1], bc, camera + 3, -R_, bias[0])};
+  const T raw[4] = {PlaneResidual(h_[0], ac, camera + 3, R_, systematic), PlaneResidual(h_[0], bc, camera + 3, R_, systematic),
+                    PlaneResidual(h_[1], ac, camera + 3, -R_, systematic), PlaneResidual(h_[1], bc, camera + 3, -R_, systematic)};
   for (int i = 0; i < 4; ++i) {
     r[i] = T(0.0);
     for (int k = 0; k < 4; ++k) r[i] += W_(i, k) * raw[k];
@@ -96,15 +97,15 @@ template bool PlaneOnEffectorJointResidual::operator()<double>(const double*, co
                                                                double*) const;
 
 ceres::CostFunction* LegPlanesResidual::Create(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W) {
-  return new ceres::AutoDiffCostFunction<LegPlanesResidual, 4, 12, 12, 6, 6, 1>(new LegPlanesResidual(joint, h, R, W));
+  return new ceres::AutoDiffCostFunction<LegPlanesResidual, 4, 12, 12, 6, 6, 2>(new LegPlanesResidual(joint, h, R, W));
 }
 
 ceres::CostFunction* PlaneOnBaseJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
-  return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6, 1>(
+  return new ceres::AutoDiffCostFunction<PlaneOnBaseJointResidual, 1, 12, 6, 2>(
       new PlaneOnBaseJointResidual(joint, h, eps_R, inv_sigma));
 }
 ceres::CostFunction* PlaneOnEffectorJointResidual::Create(int joint, const Vec3& h, double eps_R, double inv_sigma) {
-  return new ceres::AutoDiffCostFunction<PlaneOnEffectorJointResidual, 1, 12, 6, 6, 1>(
+  return new ceres::AutoDiffCostFunction<PlaneOnEffectorJointResidual, 1, 12, 6, 6, 2>(
       new PlaneOnEffectorJointResidual(joint, h, eps_R, inv_sigma));
 }
 ceres::CostFunction* LegLengthResidual::Create(int joint, double q, double inv_sigma) {
@@ -142,9 +143,9 @@ std::string BundleAdjustmentSummary::BriefReport() const {
   std::string left_out;
   for (const PlacementLeftOut& p : placements_left_out) left_out += " (" + p.Describe() + ")";
   return fmt::format("method ml: {} placements{}, {} poses, {} plane and {} length residuals; plane RMS {:.2f} um, length "
-                     "RMS {:.2f} um; outline bias {:.3g} urad; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
+                     "RMS {:.2f} um; outline bias {:.3g} urad, radius correction {:.2f} um; cost {:.3e} -> {:.3e} in {} iterations ({}), rank {}/{}",
                      placements, left_out, poses, plane_residuals, length_residuals, plane_rms_m * 1e6, length_rms_m * 1e6,
-                     outline_bias_rad * 1e6, solve.initial_cost, solve.final_cost, solve.iterations, solve.termination,
+                     outline_bias_rad * 1e6, radius_correction_m * 1e6, solve.initial_cost, solve.final_cost, solve.iterations, solve.termination,
                      solve.rank, solve.parameters);
 }
 
@@ -170,7 +171,7 @@ struct MlState {
   std::map<int, Pose6> effectors;          // T_base_effector per pose index
   std::map<int, PerLeg<double>> mean_q;    // mean encoder readings per pose index
   std::map<int, int> readings;             // how many readings each mean is of
-  double bias = 0.0;                       // outline bias (rad), constant unless estimated
+  std::array<double, 2> systematic{};      // outline bias b (rad) and radius correction dR (m), held unless estimated
 };
 
 // One placement's plane-based joint centres (h1.A = +R, h2.A = -R over the
@@ -299,7 +300,7 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
           if (whiten && m->has_h_covariance)
             if (const auto W = WhiteningMatrix(*m, j, st.cameras[c], effector, st)) {
               ceres::CostFunction* cost = LegPlanesResidual::Create(j, m->h, st.R, *W / s0);
-              std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias};
+              std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.cameras[c].data(), effector.data(), st.systematic.data()};
               problem.AddResidualBlock(cost, MakeLoss(o.loss, 2.0 * o.loss_scale), blocks);
               whitened->push_back({cost, blocks});
               s->plane_residuals += 4;
@@ -310,10 +311,10 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
             const double eps_R = i == 0 ? st.R : -st.R;
             problem.AddResidualBlock(
                 PlaneOnBaseJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                MakeLoss(o.loss, o.loss_scale), st.base.data(), st.cameras[c].data(), &st.bias);
+                MakeLoss(o.loss, o.loss_scale), st.base.data(), st.cameras[c].data(), st.systematic.data());
             problem.AddResidualBlock(
                 PlaneOnEffectorJointResidual::Create(j, m->h[static_cast<size_t>(i)], eps_R, 1.0 / sigma_plane),
-                MakeLoss(o.loss, o.loss_scale), st.eff.data(), st.cameras[c].data(), effector.data(), &st.bias);
+                MakeLoss(o.loss, o.loss_scale), st.eff.data(), st.cameras[c].data(), effector.data(), st.systematic.data());
             s->plane_residuals += 2;
           }
         }
@@ -325,7 +326,12 @@ void AddResiduals(const std::vector<PlacementMeasurements>& measurements, const 
                                st.effectors[k].data());
       ++s->length_residuals;
     }
-  if (!o.estimate_outline_bias && problem.HasParameterBlock(&st.bias)) problem.SetParameterBlockConstant(&st.bias);
+  if (problem.HasParameterBlock(st.systematic.data())) {
+    if (!o.estimate_outline_bias && !o.estimate_radius)
+      problem.SetParameterBlockConstant(st.systematic.data());
+    else if (!o.estimate_outline_bias || !o.estimate_radius)  // hold the one not estimated
+      problem.SetManifold(st.systematic.data(), new ceres::SubsetManifold(2, {o.estimate_outline_bias ? 1 : 0}));
+  }
 }
 
 // The variance factor s0 (relative to the `s0` the whitened blocks were built
@@ -357,9 +363,9 @@ double MeasureResiduals(const std::vector<PlacementMeasurements>& measurements, 
             const double eps_R = i == 0 ? st.R : -st.R;
             double r1, r2;
             PlaneOnBaseJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(st.base.data(), st.cameras[c].data(),
-                                                                              &st.bias, &r1);
+                                                                              st.systematic.data(), &r1);
             PlaneOnEffectorJointResidual(j, m->h[static_cast<size_t>(i)], eps_R, 1.0)(
-                st.eff.data(), st.cameras[c].data(), st.effectors[p.pose_index].data(), &st.bias, &r2);
+                st.eff.data(), st.cameras[c].data(), st.effectors[p.pose_index].data(), st.systematic.data(), &r2);
             ss_plane += r1 * r1 + r2 * r2;
             abs_plane.push_back(std::abs(r1));
             abs_plane.push_back(std::abs(r2));
@@ -388,7 +394,7 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
   std::vector<double*> blocks = {st.base.data(), st.eff.data(), st.q0.data()};
   for (Pose6& c : st.cameras) blocks.push_back(c.data());
   for (auto& [k, e] : st.effectors) blocks.push_back(e.data());
-  if (o.estimate_outline_bias) blocks.push_back(&st.bias);
+  if (o.estimate_outline_bias || o.estimate_radius) blocks.push_back(st.systematic.data());
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   eo.apply_loss_function = false;
@@ -399,7 +405,13 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
   for (int row = 0; row < crs.num_rows; ++row)
     for (int k = crs.rows[static_cast<size_t>(row)]; k < crs.rows[static_cast<size_t>(row) + 1]; ++k)
       J(row, crs.cols[static_cast<size_t>(k)]) = crs.values[static_cast<size_t>(k)];
-  const Eigen::MatrixXd H = J.transpose() * J;
+  // Rank and condition of the equilibrated problem (every column scaled to unit norm), so that they do not
+  // depend on the units of the unknowns: a radius correction's column is much larger than a plate
+  // coordinate's, and unscaled its legitimate 1e6 condition read as a rank deficiency.
+  Eigen::VectorXd scale = J.colwise().norm();
+  for (long c = 0; c < scale.size(); ++c) scale(c) = scale(c) > 0.0 ? 1.0 / scale(c) : 1.0;
+  const Eigen::MatrixXd Js = J * scale.asDiagonal();
+  const Eigen::MatrixXd H = Js.transpose() * Js;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
   const Eigen::VectorXd ev = eig.eigenvalues();
   const double tol = ev.maxCoeff() * 1e-14;
@@ -410,10 +422,12 @@ void FillPredictedStd(ceres::Problem& problem, MlState& st, const BundleAdjustme
   step.condition = ev.minCoeff() > 0 ? std::sqrt(ev.maxCoeff() / ev.minCoeff()) : std::numeric_limits<double>::infinity();
   const Eigen::MatrixXd V = eig.eigenvectors();
   if (rank != ev.size()) {
-    s->uncertainty = UncertaintyFromNullSpace(V.leftCols(ev.size() - rank), step.rank, step.condition);
+    Eigen::MatrixXd null_vectors = scale.asDiagonal() * V.leftCols(ev.size() - rank);  // in the unknowns' units
+    null_vectors.colwise().normalize();
+    s->uncertainty = UncertaintyFromNullSpace(null_vectors, step.rank, step.condition);
     return;
   }
-  const Eigen::MatrixXd Hinv = V * ev.cwiseInverse().asDiagonal() * V.transpose();
+  const Eigen::MatrixXd Hinv = scale.asDiagonal() * (V * ev.cwiseInverse().asDiagonal() * V.transpose()) * scale.asDiagonal();
   for (int i = 0; i < 30; ++i) s->std_m[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, Hinv(i, i)));
   s->uncertainty = UncertaintyFromCovariance(Hinv.topLeftCorner(30, 30), step.rank, step.condition);
   for (double v : s->std_m) step.std_m.push_back(v);
@@ -541,7 +555,8 @@ BundleAdjustmentSummary CalibrateBundleAdjustment(const std::vector<PlacementMea
     s.identified[12 + i] = st.eff[static_cast<size_t>(i)];
   }
   for (int j = 0; j < 6; ++j) s.identified[24 + j] = st.q0[static_cast<size_t>(j)];
-  s.outline_bias_rad = st.bias;
+  s.outline_bias_rad = st.systematic[0];
+  s.radius_correction_m = st.systematic[1];
   s.solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -82,6 +82,11 @@ struct BundleAdjustmentOptions {
   // Off by default: on the default photoreal run the bias is not uniform
   // enough for one b to help (measured: A errors 121 -> 151 um, q0 109 -> 101 um).
   bool estimate_outline_bias = false;
+  // Estimate one correction dR of the leg radius: the outlines' distance from the axis is R + dR instead of
+  // the a priori model's R (a detector that draws every leg a constant amount too wide, or a radius known
+  // only roughly), so eps_i R becomes eps_i (R + dR). With estimate_outline_bias too, both are unknown: they
+  // differ by how the offset grows with the distance |X| of the joint from the camera.
+  bool estimate_radius = false;
   std::string Validate() const;
 };
 
@@ -100,6 +105,7 @@ struct BundleAdjustmentSummary {
   double sigma_plane_m = 0.0;      // the weight used (robust spread of the previous pass)
   double plane_mad_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the plane residuals at the solution
   double outline_bias_rad = 0.0;   // b, estimated (0 when not estimated); times f gives pixels
+  double radius_correction_m = 0.0;  // dR, estimated (0 when not estimated)
   double variance_factor = 1.0;    // s0 of the whitened residuals (1 when not estimated)
   double final_cost = 0.0;         // Ceres cost (robust loss included) of the last pass, at these weights
   int whitened_observations = 0;   // leg observations weighted by their covariance (the rest isotropic)
@@ -147,13 +153,14 @@ std::optional<std::array<double, kNumParameters>> BoundFromInformation(const Eig
 
 // The four plane residuals of one leg observation, whitened by W (4x4):
 // W (h_1.A - R, h_1.B - R, h_2.A + R, h_2.B + R) with A, B the leg's base and
-// effector joints in the camera frame (and the outline bias as above).
+// effector joints in the camera frame. `systematic` = (b, dR), the outline
+// bias and the radius correction above: eps_i R becomes eps_i (R + dR - b |X|).
 struct LegPlanesResidual {
   LegPlanesResidual(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W)
       : joint_(joint), h_(h), R_(R), W_(W) {}
   template <typename T>
-  bool operator()(const T* base_plate, const T* effector_plate, const T* camera, const T* effector, const T* bias,
-                  T* r) const;
+  bool operator()(const T* base_plate, const T* effector_plate, const T* camera, const T* effector,
+                  const T* systematic, T* r) const;
   static ceres::CostFunction* Create(int joint, const std::array<Vec3, 2>& h, double R, const Eigen::Matrix4d& W);
   int joint_;
   std::array<Vec3, 2> h_;
@@ -167,7 +174,7 @@ struct PlaneOnBaseJointResidual {
   PlaneOnBaseJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
       : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
   template <typename T>
-  bool operator()(const T* plate, const T* camera, const T* bias, T* r) const;
+  bool operator()(const T* plate, const T* camera, const T* systematic, T* r) const;
   static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
   int joint_;
   Vec3 h_;
@@ -178,7 +185,7 @@ struct PlaneOnEffectorJointResidual {
   PlaneOnEffectorJointResidual(int joint, const Vec3& h, double eps_R, double inv_sigma)
       : joint_(joint), h_(h), eps_R_(eps_R), w_(inv_sigma) {}
   template <typename T>
-  bool operator()(const T* plate, const T* camera, const T* effector, const T* bias, T* r) const;
+  bool operator()(const T* plate, const T* camera, const T* effector, const T* systematic, T* r) const;
   static ceres::CostFunction* Create(int joint, const Vec3& h, double eps_R, double inv_sigma);
   int joint_;
   Vec3 h_;

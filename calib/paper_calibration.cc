@@ -275,6 +275,7 @@ nlohmann::json CalibrationResultJson(const CalibrationSummary& s) {
     out["plane_rms_m"] = s.ml->plane_rms_m;
     out["length_rms_m"] = s.ml->length_rms_m;
     out["outline_bias_rad"] = s.ml->outline_bias_rad;
+    out["radius_correction_m"] = s.ml->radius_correction_m;
     out["whitened_observations"] = s.ml->whitened_observations;
     json left_out = json::array();
     for (const PlacementLeftOut& p : s.ml->placements_left_out)

@@ -26,7 +26,7 @@ struct CalibrateArgs {
   double loss_scale_um = 100.0;
   int max_iterations = 500;
   double outlier_threshold = 5.0;
-  bool full_report = false, ml_outline_bias = false, strict = false, no_self_check = false;
+  bool full_report = false, ml_outline_bias = false, ml_radius = false, strict = false, no_self_check = false;
 };
 
 void RunCalibrate(const CalibrateArgs& a) {
@@ -41,6 +41,7 @@ void RunCalibrate(const CalibrateArgs& a) {
   o.joint_centre.outlier_threshold = a.outlier_threshold;
   o.ml.weighting = *ParsePlaneWeighting(a.ml_weighting);
   o.ml.estimate_outline_bias = a.ml_outline_bias;
+  o.ml.estimate_radius = a.ml_radius;
   if (std::string e = o.Validate(); !e.empty()) throw InputError("calibrate: " + e);
   LogInfo("calibrating from {} with the a priori model of scene '{}' (method {}, axis point M_{})", a.observations,
           scene.name, a.method, a.axis_point);
@@ -119,6 +120,9 @@ void AddCalibrateCommand(CLI::App& app) {
   cmd->add_flag("--ml-outline-bias", a->ml_outline_bias,
                "Method ml: also estimate one outline bias (the detected outlines sit b |X| inside the silhouette; "
                "reported in urad as outline_bias_rad)");
+  cmd->add_flag("--ml-radius", a->ml_radius,
+               "Method ml: also estimate one correction dR of the legs' radius (the outlines sit R + dR from the "
+               "axis; reported as radius_correction_m)");
   cmd->add_flag("--strict", a->strict,
                "Exit 1 also when the result is only inconsistent with the data (the likelihood-ratio self-check "
                "fails); an implausible result (offsets outside the stroke, forward kinematics failing at observed "

@@ -100,7 +100,7 @@ TEST(LegPlanesResidualTest, MatchesNumericDerivativesAndPlaneResiduals) {
   Rng rng(13, 0);
   for (int t = 0; t < 5; ++t) {
     std::vector<std::vector<double>> params = {std::vector<double>(12), std::vector<double>(12),
-                                               {0.1, -0.2, 0.3, 0.05, -0.1, 0.7}, {0.02, 0.01, -0.03, 0.0, 0.01, 0.3}, {1e-4}};
+                                               {0.1, -0.2, 0.3, 0.05, -0.1, 0.7}, {0.02, 0.01, -0.03, 0.0, 0.01, 0.3}, {1e-4, 2e-5}};
     for (double& v : params[0]) v = 0.2 * rng.Uniform(-1, 1);
     for (double& v : params[1]) v = 0.12 * rng.Uniform(-1, 1);
     const std::array<Vec3, 2> h = {RandomUnit(rng), RandomUnit(rng)};
@@ -320,6 +320,67 @@ TEST(OutlineBiasTest, InjectedBiasIsRecovered) {
   std::printf("condition with b unknown %.3g, with b known %.3g; error when b is ignored %.3g m\n",
               with.calibration.ml->solve.condition, without.calibration.ml->solve.condition, worst_without);
   EXPECT_LT(with.calibration.ml->solve.condition, 10.0 * without.calibration.ml->solve.condition);
+}
+
+// A leg radius known only to 30 um (the a priori model's R 30 um short of the outlines' true distance from
+// the axis), on noise-free observations: ml with dR unknown gives dR and the 30 parameters back exactly;
+// with dR ignored the parameters absorb it. dR is identifiable alone and beside the outline bias b: they
+// differ in how the offset grows with the joint's distance from the camera (b |X|, |X| 0.4-0.9 m here),
+// and the problem keeps full rank with both, at a larger condition (printed).
+TEST(RadiusCorrectionTest, RadiusErrorIsRecoveredAloneAndBesideTheOutlineBias) {
+  const Scene scene = DefaultScene();
+  SimulationOptions o;
+  o.shots = 1;
+  const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, scene.pose_plan, 5);
+  const auto measurements = GroupByPose(ExactObservations(scene, poses, o), AxisPoint::kLs, "exact");
+  PlatformSpec spec = PerturbPlatform(scene.platform, 5).spec();
+  const double dR = 30e-6;
+  spec.leg.radius_m = scene.platform.leg().radius_m - dR;
+  const Platform a_priori = Platform::Create(spec);
+  const IdentificationParameters truth = ParametersFromPlatform(scene.platform);
+  const auto worst_error = [&](const BundleAdjustmentSummary& s) {
+    double worst = 0.0;
+    for (int i = 0; i < kNumParameters; ++i) worst = std::max(worst, std::abs(s.identified[i] - truth[i]));
+    return worst;
+  };
+  BundleAdjustmentOptions ml;
+  ml.estimate_variance_factor = false;  // the standard deviations of the observations' own covariances:
+  ml.fixed_variance_factor = 1.0;       // the bound of the paper protocol's noise (Table 1 in degrees)
+  ml.estimate_radius = true;
+  const BundleAdjustmentSummary radius = CalibrateBundleAdjustment(measurements, a_priori, ml);
+  EXPECT_NEAR(radius.radius_correction_m, dR, 1e-11);
+  EXPECT_EQ(radius.outline_bias_rad, 0.0);  // held
+  EXPECT_LT(worst_error(radius), 1e-8);
+  EXPECT_EQ(radius.solve.rank, kNumParameters);
+
+  ml.estimate_outline_bias = true;
+  const BundleAdjustmentSummary both = CalibrateBundleAdjustment(measurements, a_priori, ml);
+  EXPECT_NEAR(both.radius_correction_m, dR, 1e-10);
+  EXPECT_NEAR(both.outline_bias_rad, 0.0, 1e-10);
+  EXPECT_LT(worst_error(both), 1e-8);
+  EXPECT_EQ(both.solve.rank, kNumParameters);
+
+  ml.estimate_outline_bias = ml.estimate_radius = false;
+  const BundleAdjustmentSummary neither = CalibrateBundleAdjustment(measurements, a_priori, ml);
+  EXPECT_EQ(neither.radius_correction_m, 0.0);
+  EXPECT_GT(worst_error(neither), 1e-6);
+  std::printf("condition: dR unknown %.3g, dR and b unknown %.3g, neither %.3g; error when dR is ignored %.3g m\n",
+              radius.solve.condition, both.solve.condition, neither.solve.condition, worst_error(neither));
+  // What the extra unknowns cost under this noise: the predicted standard deviations with them are at least
+  // those without (the same information shared by more unknowns).
+  double log_ratio_radius = 0.0, log_ratio_both = 0.0;
+  for (int i = 0; i < kNumParameters; ++i) {
+    const size_t I = static_cast<size_t>(i);
+    EXPECT_GE(both.std_m[I], radius.std_m[I] * (1.0 - 1e-6)) << ParameterNames()[I];
+    EXPECT_GE(radius.std_m[I], neither.std_m[I] * (1.0 - 1e-6)) << ParameterNames()[I];
+    EXPECT_GT(neither.std_m[I], 0.0);
+    log_ratio_radius += std::log(radius.std_m[I] / neither.std_m[I]) / kNumParameters;
+    log_ratio_both += std::log(both.std_m[I] / neither.std_m[I]) / kNumParameters;
+  }
+  std::printf("predicted std, geometric mean over the 30, against dR and b known: x%.3f with dR unknown, x%.3f "
+              "with dR and b; q0_1 %.1f / %.1f / %.1f um\n",
+              std::exp(log_ratio_radius), std::exp(log_ratio_both), 1e6 * neither.std_m[24], 1e6 * radius.std_m[24],
+              1e6 * both.std_m[24]);
 }
 
 }  // namespace

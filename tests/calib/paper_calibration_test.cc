@@ -107,9 +107,9 @@ TEST(PaperCalibrationTest, CostFunctionsMatchNumericDerivatives) {
     const Vec3 h = Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1)).normalized();
     std::vector<double> camera = {0.1, -0.2, 0.3, 0.05, -0.1, 0.7}, effector = {0.02, 0.01, -0.03, 0.0, 0.01, 0.3};
     ExpectDerivativesMatch<PlaneOnBaseJointResidual>(PlaneOnBaseJointResidual::Create(j, h, 0.01, 1e4),
-                                                     {Plate(seed, 0.2), camera, {1e-4}});
+                                                     {Plate(seed, 0.2), camera, {1e-4, 3e-5}});
     ExpectDerivativesMatch<PlaneOnEffectorJointResidual>(PlaneOnEffectorJointResidual::Create(g, h, -0.01, 1e4),
-                                                         {Plate(seed + 10, 0.12), camera, effector, {-2e-4}});
+                                                         {Plate(seed + 10, 0.12), camera, effector, {-2e-4, -1e-5}});
     ExpectDerivativesMatch<LegLengthResidual>(LegLengthResidual::Create(g, 0.05, 1e5),
                                               {Plate(seed, 0.2), Plate(seed + 10, 0.12),
                                                {0.27, 0.271, 0.269, 0.272, 0.268, 0.27}, effector});
