@@ -66,3 +66,36 @@ TEST(RunExperimentTest, FailsBeforeRenderingWhenTheAPrioriModelCannotPredictTheL
 
 }  // namespace
 }  // namespace sgcal
+
+namespace sgcal {
+namespace {
+
+// The brief report names the joints the joint-clearance test flags, with their p-values, and methods with
+// the same verdicts share one line.
+TEST(RunExperimentTest, BriefReportNamesTheFlaggedJointsOncePerVerdict) {
+  RunExperimentResult r;
+  for (CalibrationMethod m : {CalibrationMethod::kMaximumLikelihood, CalibrationMethod::kPaper}) {
+    RunMethodResult mr;
+    mr.method = m;
+    mr.ok = true;
+    mr.calibration.method = m;
+    mr.calibration.clearance = {{1, 3, 30.0, 24, 0.2, false}, {3, 2, 70.0, 24, 0.0012, true}};
+    r.methods.push_back(mr);
+  }
+  std::string brief = r.BriefReport();
+  EXPECT_NE(brief.find("ml, paper joint-clearance test (eq. 6 distances, chi^2): 1 of 2 base joints flagged: A3 "
+                       "(p = 0.0012)"),
+            std::string::npos)
+      << brief;
+  r.methods[1].calibration.clearance[1].clearance = false;  // the paper method's test now flags none
+  brief = r.BriefReport();
+  EXPECT_NE(brief.find("ml     joint-clearance test (eq. 6 distances, chi^2): 1 of 2 base joints flagged: A3"),
+            std::string::npos)
+      << brief;
+  EXPECT_NE(brief.find("paper  joint-clearance test (eq. 6 distances, chi^2): 0 of 2 base joints flagged\n"),
+            std::string::npos)
+      << brief;
+}
+
+}  // namespace
+}  // namespace sgcal
