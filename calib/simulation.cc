@@ -145,12 +145,16 @@ ObservationSet InjectObservations(const Scene& scene, const std::vector<Iso3>& p
   const double s_psi = o.noise.psi * angle_unit, s_theta = o.noise.theta * angle_unit;
   ObservationSet set;
   set.detector = fmt::format("simulated (paper protocol, Table 1 read in {})", ToString(o.reading));
+  // With clearance, each pose's joint centres are displaced (scenes/joint_clearance.h), the same for every
+  // placement.
+  std::vector<Platform> displaced;
+  if (clearance)
+    for (size_t k = 0; k < poses.size(); ++k) displaced.push_back(DisplacedPlatform(truth, poses[k], (*clearance)[k]));
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const Camera& cam = scene.cameras[c];
     const Iso3 T_camera_base = cam.T_camera_base();
     for (size_t k = 0; k < poses.size(); ++k) {
-      // With clearance, the joint centres of this pose are displaced (scenes/joint_clearance.h).
-      const Platform as_posed = clearance ? DisplacedPlatform(truth, poses[k], (*clearance)[k]) : truth;
+      const Platform& as_posed = clearance ? displaced[k] : truth;
       const LegState legs = InverseKinematics(as_posed, poses[k]);
       PerLeg<Vec3> A_base;
       for (int j = 0; j < 6; ++j) A_base[static_cast<size_t>(j)] = as_posed.A_in_base(j);

@@ -29,11 +29,12 @@ TEST(JointClearanceTest, OffsetsAreUniformInTheBallAndTheSeedDecides) {
   const double n = 12.0 * draws;
   EXPECT_LE(max_norm, c * (1.0 + 1e-12));
   EXPECT_GT(max_norm, 0.99 * c);
-  // Uniform in a ball of radius c: E|v|^2 = 3/5 c^2, P(|v| < c/2) = 1/8, mean 0; with 24000 offsets the
-  // first is known to 0.3 %, the second to 2 %, each mean component to 0.004 c (1 sigma).
-  EXPECT_NEAR(sum_sq / n, 0.6 * c * c, 0.02 * 0.6 * c * c);
-  EXPECT_NEAR(inner / n, 0.125, 0.01);
-  EXPECT_LT((mean / n).cwiseAbs().maxCoeff(), 0.02 * c);
+  // Uniform in a ball of radius c: E|v|^2 = 3/5 c^2, P(|v| < c/2) = 1/8, mean 0. With 24000 offsets one
+  // sigma is 0.28 % of the first, 0.0021 of the second and 0.0029 c of each mean component; the bounds
+  // are 3.5 sigma.
+  EXPECT_NEAR(sum_sq / n, 0.6 * c * c, 0.01 * 0.6 * c * c);
+  EXPECT_NEAR(inner / n, 0.125, 0.0075);
+  EXPECT_LT((mean / n).cwiseAbs().maxCoeff(), 0.01 * c);
   // Deterministic in (seed, pose); other poses, other offsets; 0 clearance, none.
   EXPECT_EQ(DatasetJointOffsets(3, 4, c), DatasetJointOffsets(3, 4, c));
   EXPECT_NE(DatasetJointOffsets(3, 4, c)[0], DatasetJointOffsets(3, 5, c)[0]);
