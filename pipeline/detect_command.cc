@@ -23,7 +23,7 @@ struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
   bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = false,
        full_frame_edges = false;
-  int threads = 2;
+  int threads = 2, edge_candidates = DetectorOptions{}.edge_candidates;
   double model_error_scale = 3.0;
   double profile_consistency_sd = StepFitOptions{}.profile_consistency_sd;
 };
@@ -35,6 +35,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.edges.adaptive = !a.fixed_edges;
   o.detector.step_curvature = a.step_curvature;
   o.detector.width_rescue = a.width_rescue;
+  o.detector.edge_candidates = a.edge_candidates;
   o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
   o.detector.step.profile_consistency_sd = a.profile_consistency_sd;
@@ -110,6 +111,11 @@ void AddDetectCommand(CLI::App& app) {
                 "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "
                 "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "
                 "default)");
+  cmd->add_option("--edge-candidates", a->edge_candidates,
+                  "Lines each outline's band may offer when a leg's first pair of lines is not as wide as predicted: "
+                  "the pair closest to the predicted width is measured (the outline beside a highlight or a shadow; "
+                  "default 3, 1: the first fit alone; docs/vision.md)")
+      ->check(CLI::Range(1, 8));
   cmd->add_flag("--width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try, the "
                 "outline that moved farther from its prediction refitted where the other one puts it: more legs on "

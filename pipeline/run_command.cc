@@ -27,7 +27,8 @@ struct RunArgs {
   std::string scene_file, out = "sgcal-run", expect, detector = "model", axis_point = "ls", shading = "photoreal",
       methods = "ml,paper";
   std::optional<std::uint64_t> seed;
-  int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10;
+  int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10,
+      edge_candidates = DetectorOptions{}.edge_candidates;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10;
   bool overlays = false, force = false, width_rescue = false, edge_samples_given = false;
 };
@@ -44,6 +45,7 @@ void RunRun(const RunArgs& a) {
   o.methods = ParseEnumList(a.methods, "--methods", "paper and/or ml", ParseCalibrationMethod);
   o.detector = ParseDetectorKind(a.detector);
   o.width_rescue = a.width_rescue;
+  o.edge_candidates = a.edge_candidates;
   o.axis_point = ParseAxisPoint(a.axis_point);
   o.shading = ParseShading(a.shading);
   o.shots = a.shots;
@@ -139,6 +141,9 @@ void AddRunCommand(CLI::App& app) {
       });
   cmd->add_option("--detector", a->detector, "baseline, devernay or model (the default: devernay refined by a blurred-step fit with shading ramps)")
       ->check(CLI::IsMember({"baseline", "devernay", "model"}));
+  cmd->add_option("--edge-candidates", a->edge_candidates,
+                  "Lines each outline's band may offer the width check (sgcal detect --edge-candidates; default 3)")
+      ->check(CLI::Range(1, 8));
   cmd->add_flag("--width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "
                 "detect --width-rescue; off by default)");

@@ -171,6 +171,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   DetectDatasetOptions det;
   det.detector.kind = o.detector;
   det.detector.width_rescue = o.width_rescue;
+  det.detector.edge_candidates = o.edge_candidates;
   det.threads = o.threads;
   if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
   BackgroundDetection detection(a_priori, det, /*score_against_truth=*/true);
@@ -216,6 +217,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"seed", scene.seed},
               {"detector", ToString(o.detector)},
               {"width_rescue", o.width_rescue},
+              {"edge_candidates", o.edge_candidates},
               {"axis_point", ToString(o.axis_point)},
               {"shots", o.shots},
               {"samples_per_pixel", o.samples_per_pixel},

@@ -35,6 +35,7 @@ struct RunExperimentOptions {
   std::vector<CalibrationMethod> methods = {CalibrationMethod::kMaximumLikelihood, CalibrationMethod::kPaper};
   DetectorKind detector = DetectorKind::kModelStep;
   bool width_rescue = false;  // DetectorOptions::width_rescue
+  int edge_candidates = DetectorOptions{}.edge_candidates;  // DetectorOptions::edge_candidates
   AxisPoint axis_point = AxisPoint::kLs;
   Shading shading = Shading::kPhotoreal;
   int shots = 3;

@@ -94,6 +94,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--methods", default="ml", help="sgcal run --methods (default ml: the targets are method ml's)")
     ap.add_argument("--width-rescue", action="store_true", help="sgcal run --width-rescue (docs/vision.md)")
+    ap.add_argument("--edge-candidates", type=int, default=None,
+                    help="sgcal run --edge-candidates N (default: sgcal's own; docs/vision.md)")
     a = ap.parse_args()
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"suite: --out {a.out}: not empty; give a new folder")
@@ -112,7 +114,8 @@ def main():
         proc = subprocess.run([a.sgcal, "run", "--scene", scene, "--out", run_dir, "--shots", str(a.shots),
                                "--samples", str(a.samples), "--threads", str(a.threads),
                                "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
-                              + (["--width-rescue"] if a.width_rescue else []),
+                              + (["--width-rescue"] if a.width_rescue else [])
+                              + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:

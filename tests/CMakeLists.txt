@@ -19,7 +19,8 @@ sgcal_part_tests(scenes LIBS sgcal_scenes SOURCES
   scenes/random_test.cc scenes/scene_yaml_test.cc scenes/dataset_spec_test.cc)
 sgcal_part_tests(io LIBS sgcal_io SOURCES io/dataset_file_test.cc io/image_io_test.cc io/observations_test.cc io/output_dir_test.cc)
 sgcal_part_tests(vision LIBS sgcal_vision SOURCES
-  vision/cylinder_axis_test.cc vision/edge_region_test.cc vision/line_fit_test.cc vision/step_fit_test.cc
+  vision/cylinder_axis_test.cc vision/edge_region_test.cc vision/leg_detector_test.cc vision/line_fit_test.cc
+  vision/step_fit_test.cc
   vision/subpixel_edges_test.cc)
 sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc
                  calib/bundle_adjustment_test.cc calib/pose_selection_test.cc

@@ -53,6 +53,7 @@ std::string DetectorOptions::Validate() const {
   if (!(end_margin_px >= 0.0)) return fmt::format("end_margin_px: expected >= 0, got {}", end_margin_px);
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
+  if (edge_candidates < 1 || edge_candidates > 8) return fmt::format("edge_candidates: expected in [1, 8], got {}", edge_candidates);
   if (!(model_error_scale >= 0.0 && model_error_scale <= 1000.0))
     return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
   if (!(step.profile_consistency_sd >= 0.0 && step.profile_consistency_sd <= 1000.0))
@@ -69,6 +70,10 @@ std::string DetectorOptions::Validate() const {
 }
 
 namespace {
+
+// Further candidate lines of an outline's band are fitted to the edge points farther than this from every line
+// found before (px): beyond the line fit's inlier threshold and the blur of one edge.
+constexpr double kCandidateApartPx = 2.0;
 
 // Every value the maps depend on, exactly (no packing that two cameras could share).
 using IntrinsicsKey = std::array<double, 11>;
@@ -471,6 +476,111 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         return true;
       };
       bool consistent = width_consistent(obs.lines[0].line, obs.lines[1].line);
+      if (!consistent && o.edge_candidates > 1 && !o.model_free) {
+        // One outline (or both) is on another edge of its band: the outline beside a highlight or a shading
+        // edge inside the leg, or beside a shadow or a floor edge. The band's other lines are robust fits of
+        // its points farther than kCandidateApartPx from every line found before, kept when min_points support
+        // them and they stay inside the band over the whole measured stretch (a line of edges that only
+        // crosses the band, such as a neighbouring leg's, leaves it). Of the pairs of the bands' lines (each
+        // refined as the first), the one whose width is closest to the prediction's, if within
+        // max_width_error_px, is measured.
+        struct Candidate {
+          LineFit fit;  // the robust line fit of `points`, before refinement
+          std::vector<Vec2> points;
+        };
+        std::array<std::vector<Candidate>, 2> candidates;
+        for (size_t i = 0; i < 2; ++i) {
+          const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+          const Vec2 dir = (s1 - s0).normalized();
+          const Vec2 n(leg.lines_px[i].x(), leg.lines_px[i].y());
+          const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+          std::vector<Eigen::Vector3d> found = {obs.lines[i].line};
+          for (int c = 1; c < o.edge_candidates; ++c) {
+            std::vector<Vec2> rest;
+            for (const Vec2& p : obs.edge_points[i]) {
+              bool apart = true;
+              for (const Eigen::Vector3d& l : found)
+                apart = apart && std::abs(l.x() * p.x() + l.y() * p.y() + l.z()) > kCandidateApartPx;
+              if (apart) rest.push_back(p);
+            }
+            if (static_cast<int>(rest.size()) < o.min_points) break;
+            const auto other = FitLine(rest, line_fit_options(leg, i));
+            if (!other || other->points < o.min_points) break;
+            bool in_band = true;
+            for (const Vec2& end : {from, to}) {
+              const Eigen::Vector3d& l = other->line;
+              // How far from the prediction, along its normal n, the line passes at this end.
+              const double t = -(l.x() * end.x() + l.y() * end.y() + l.z()) / (l.x() * n.x() + l.y() * n.y());
+              in_band = in_band && std::isfinite(t) && std::abs(t) <= o.band_px;
+            }
+            found.push_back(other->line);
+            if (in_band) candidates[i].push_back(Candidate{*other, std::move(rest)});
+          }
+        }
+        auto width_error = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
+          double worst = 0.0;
+          for (const double t : where) {
+            const Vec2 p = end0 + t * (end1 - end0);
+            worst = std::max(worst, std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)));
+          }
+          return worst;
+        };
+        // [i][0]: the first fit; then the candidates, refined, with their points. A candidate that its
+        // refinement moves by more than half kCandidateApartPx at either end of the stretch has gone to
+        // another edge (the step fit's profiles reach 4 px across) and is dropped.
+        std::array<std::vector<LineFit>, 2> refined;
+        std::array<std::vector<const std::vector<Vec2>*>, 2> refined_points;
+        for (size_t i = 0; i < 2; ++i) {
+          refined[i].push_back(obs.lines[i]);
+          refined_points[i].push_back(&obs.edge_points[i]);
+          const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+          const Vec2 dir = (s1 - s0).normalized();
+          const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+          for (const Candidate& c : candidates[i]) {
+            LineFit f = c.fit;
+            if (refine)
+              if (const auto step = refine_line(leg, i, f.line)) {
+                bool stayed = true;
+                for (const Vec2& end : {from, to}) {
+                  const Eigen::Vector3d& l = c.fit.line;
+                  const Vec2 q = end - (l.x() * end.x() + l.y() * end.y() + l.z()) * Vec2(l.x(), l.y());  // on the raw fit
+                  stayed = stayed && std::abs(step->line.dot(Eigen::Vector3d(q.x(), q.y(), 1.0))) <= 0.5 * kCandidateApartPx;
+                }
+                if (!stayed) continue;
+                f.line = step->line;
+                add_model_error(*step, &f);
+              }
+            orient(leg, i, &f);
+            refined[i].push_back(f);
+            refined_points[i].push_back(&c.points);
+          }
+        }
+        size_t best0 = 0, best1 = 0;
+        double best_error = o.max_width_error_px;
+        for (size_t c0 = 0; c0 < refined[0].size(); ++c0)
+          for (size_t c1 = 0; c1 < refined[1].size(); ++c1) {
+            // One line replaced, the other the first fit: when both first fits are off, a pair of two other
+            // edges of about the predicted width is as likely a neighbouring leg's, or a leg's behind, as this
+            // one's (suite scene 1: both lines 4 px off, on the leg behind).
+            if ((c0 == 0) == (c1 == 0)) continue;
+            const double e = width_error(refined[0][c0].line, refined[1][c1].line);
+            if (e <= best_error) {
+              best0 = c0;
+              best1 = c1;
+              best_error = e;
+            }
+          }
+        const std::array<size_t, 2> best = {best0, best1};
+        if (best0 != 0 || best1 != 0) {
+          for (size_t i = 0; i < 2; ++i)
+            if (best[i] != 0) {
+              obs.lines[i] = refined[i][best[i]];
+              obs.edge_points[i] = *refined_points[i][best[i]];
+              obs.h_camera[i] = (Kt * obs.lines[i].line).normalized();
+            }
+          consistent = true;
+        }
+      }
       if (!consistent && refine && o.width_rescue && !o.model_free) {
         // One outline locked onto another edge (a shadow, a leg behind, the shading inside a leg lit from one
         // side). The outline that moved farther from its prediction (at the middle or either end of the

@@ -59,6 +59,18 @@ struct DetectorOptions {
   // model at the middle alone) gets status
   // kInconsistentWidth: one line was fitted to another edge. 0: off.
   double max_width_error_px = 1.0;
+  // How many lines each outline's band may offer the width check (with a model and the check on): the first
+  // robust fit, then up to edge_candidates - 1 more, each fitted to the points farther than 2 px from the lines
+  // before it (at least min_points of them, inside the band over the whole stretch). When the first pair's
+  // width is inconsistent, the pair of the bands' lines closest to the predicted width (within
+  // max_width_error_px) is measured instead: the outline beside a highlight or a shading edge inside the leg,
+  // or beside a shadow. Only one of the two lines is replaced (both replaced, a pair of two other edges was
+  // the leg behind), and a candidate that the step fit moves by more than 1 px is dropped. 1: the first fit
+  // alone (sgcal before 2026-12-22). Measured on the same images (docs/vision.md): the generalisation suite's
+  // scenes 1-8 find 0-80 more legs (scene 5: 261 -> 341 of 360) and method ml's dX is lower on 6 of 8
+  // (geometric mean ratio 0.93; scene 1 0.18 -> 0.31 mm); the small run's seeds 1-8 gain 0-9 legs and ml's dX
+  // is 1.6-2.1x larger on 3 of them (seeds 2, 6, 7); the default run is byte-identical.
+  int edge_candidates = 3;
   // kModelStep with a model: a leg whose width is inconsistent gets one more try. The outline that moved
   // farther from its prediction is refitted by the step fit alone, started where the other, measured outline
   // and the predicted width put it; kept when its step is at least 5x the image noise high, the step model

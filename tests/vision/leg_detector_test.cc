@@ -1,0 +1,134 @@
+// DetectLegs on synthetic images whose outlines are known exactly (no renderer): the width check's choice among
+// the lines of each outline's band (DetectorOptions::edge_candidates).
+#include "vision/leg_detector.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "scenes/random.h"
+
+namespace sgcal {
+namespace {
+
+// A vertical leg from x = 79.5 to 99.5 px (20 px wide) on a background of 60 grey levels, Gaussian noise
+// sigma 1, outlines over rows 20-220.
+// - kShadingInside: lit from its left, bright (150) up to x = 94.5, then its shaded side (75) up to the right
+//   outline; along rows 100-160 the background is 75 too, so the right outline has no step there, while the
+//   shading edge 5 px inside the leg (inside the 6 px band) runs the whole length: the right band's first
+//   line fit takes the shading edge.
+// - kEdgeOutside: a uniform leg (110); a strip of 160 grey levels from x = 59.5 to 74.5 runs beside it, its
+//   edge 5 px outside the left outline, over the whole length, and along rows 80-160 the background next to
+//   the leg (x 74.5-79.5) is 110 too, so the left outline has a step over rows 20-80 and 160-220 only: the
+//   left band's first line fit takes the strip's edge.
+enum class Clutter { kShadingInside, kEdgeOutside };
+
+cv::Mat LegImage(Clutter clutter) {
+  cv::Mat grey(240, 200, CV_32F);
+  Rng rng(17, 0);
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) {
+      const bool leg = y >= 20 && y < 220 && x >= 80 && x < 100;
+      double v = 60.0;
+      if (clutter == Clutter::kShadingInside) {
+        const double background = y >= 100 && y < 160 ? 75.0 : 60.0;
+        v = !leg ? background : x < 95 ? 150.0 : 75.0;
+      } else {
+        if (leg) v = 110.0;
+        else if (x >= 60 && x < 75) v = 160.0;
+        else if (x >= 75 && x < 80 && y >= 80 && y < 160) v = 110.0;
+      }
+      grey.at<float>(y, x) = static_cast<float>(v + rng.Normal());
+    }
+  return grey;
+}
+
+PredictedLeg ExactPrediction() {
+  PredictedLeg leg;
+  leg.index = 1;
+  leg.lines_px = {Eigen::Vector3d(1, 0, -79.5), Eigen::Vector3d(1, 0, -99.5)};
+  leg.segments_px = {std::array<Vec2, 2>{Vec2(79.5, 20.0), Vec2(79.5, 220.0)},
+                     std::array<Vec2, 2>{Vec2(99.5, 20.0), Vec2(99.5, 220.0)}};
+  return leg;
+}
+
+PinholeIntrinsics Camera() {
+  PinholeIntrinsics k;
+  k.width = 200;
+  k.height = 240;
+  k.fx = k.fy = 400.0;
+  k.cx = 99.5;
+  k.cy = 119.5;
+  return k;
+}
+
+// With the first fit alone (edge_candidates 1) the leg is given up: one line lies on the other edge, 5 px
+// off, so the pair's width is wrong. With the band's further lines, the pair of the predicted width is the
+// true outlines: the leg is measured on them, by both sub-pixel detectors, within 0.1 px (the noise's share
+// over ~400 edge points is ~0.01 px; the step fit's blur and ramps on a 1-px-sampled step ~0.05 px).
+TEST(LegDetectorTest, ALineOnAnotherEdgeGivesWayToTheOutlineOfThePredictedWidth) {
+  for (const Clutter clutter : {Clutter::kShadingInside, Clutter::kEdgeOutside}) {
+    const cv::Mat image = LegImage(clutter);
+    const char* what = clutter == Clutter::kShadingInside ? "shading inside" : "edge outside";
+    for (const DetectorKind kind : {DetectorKind::kDevernayTls, DetectorKind::kModelStep}) {
+      DetectorOptions o;
+      o.kind = kind;
+      o.edge_candidates = 1;
+      const std::vector<LegObservation> first = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
+      ASSERT_EQ(first.size(), 1u);
+      EXPECT_EQ(first[0].status, LegStatus::kInconsistentWidth) << what << ", " << ToString(kind);
+      o.edge_candidates = 3;
+      const std::vector<LegObservation> obs = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
+      ASSERT_EQ(obs.size(), 1u);
+          ASSERT_EQ(obs[0].status, LegStatus::kOk) << what << ", " << ToString(kind) << ": " << ToString(obs[0].reason);
+      for (size_t i = 0; i < 2; ++i) {
+        const Eigen::Vector3d& l = obs[0].lines[i].line;
+        for (const double y : {30.0, 120.0, 210.0}) {
+          const double x_true = i == 0 ? 79.5 : 99.5;
+          EXPECT_LT(std::abs(l.x() * x_true + l.y() * y + l.z()), 0.1)
+              << what << ", " << ToString(kind) << ", line " << i << ", y " << y;
+        }
+      }
+    }
+  }
+}
+
+// A leg that the first fit measures right is measured the same way whatever edge_candidates is: the further
+// lines are only the width check's fallback.
+TEST(LegDetectorTest, ALegOfTheRightWidthKeepsItsFirstFit) {
+  cv::Mat grey(240, 200, CV_32F);
+  Rng rng(5, 0);
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) {
+      const bool leg = y >= 20 && y < 220 && x >= 80 && x < 100;
+      // A faint stripe inside the leg, 3-5 px from the right outline over rows 60-180: edges that the right
+      // band holds too, with less support than the outline.
+      const double v = !leg ? 60.0 : x >= 95 && x < 97 && y >= 60 && y < 180 ? 135.0 : 120.0;
+      grey.at<float>(y, x) = static_cast<float>(v + rng.Normal());
+    }
+  DetectorOptions o;
+  o.kind = DetectorKind::kModelStep;
+  o.edge_candidates = 1;
+  const auto one = DetectLegs(grey, Camera(), {ExactPrediction()}, 0.01, o);
+  o.edge_candidates = 3;
+  const auto three = DetectLegs(grey, Camera(), {ExactPrediction()}, 0.01, o);
+  ASSERT_EQ(one.size(), 1u);
+  ASSERT_EQ(three.size(), 1u);
+  ASSERT_EQ(one[0].status, LegStatus::kOk);
+  ASSERT_EQ(three[0].status, LegStatus::kOk);
+  for (size_t i = 0; i < 2; ++i) EXPECT_EQ(one[0].lines[i].line, three[0].lines[i].line) << "line " << i;
+}
+
+TEST(LegDetectorTest, EdgeCandidatesOutOfRangeAreRefused) {
+  DetectorOptions o;
+  o.edge_candidates = 0;
+  EXPECT_NE(o.Validate().find("edge_candidates"), std::string::npos);
+  o.edge_candidates = 9;
+  EXPECT_NE(o.Validate().find("edge_candidates"), std::string::npos);
+  o.edge_candidates = 3;
+  EXPECT_EQ(o.Validate(), "");
+}
+
+}  // namespace
+}  // namespace sgcal
