@@ -21,7 +21,7 @@ namespace {
 
 struct DetectArgs {
   std::string dataset, out, scene, detector = "model", overlay, truth_report;
-  bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = false,
+  bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = DetectorOptions{}.width_rescue,
        full_frame_edges = false;
   int threads = 2, edge_candidates = DetectorOptions{}.edge_candidates;
   double model_error_scale = 3.0;
@@ -116,10 +116,10 @@ void AddDetectCommand(CLI::App& app) {
                   "the pair closest to the predicted width is measured (the outline beside a highlight or a shadow; "
                   "default 3, 1: the first fit alone; docs/vision.md)")
       ->check(CLI::Range(1, 8));
-  cmd->add_flag("--width-rescue", a->width_rescue,
-                "Model detector: a leg whose outlines are not as far apart as predicted gets a second try, the "
-                "outline that moved farther from its prediction refitted where the other one puts it: more legs on "
-                "varied scenes, some of them less accurate (docs/vision.md; off by default)");
+  cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
+                "Model detector: a leg whose outlines are not as far apart as predicted, with no pair of its bands' "
+                "lines of the predicted width, gets a second try, the outline that moved farther from its prediction "
+                "refitted where the other one puts it (on by default; --no-width-rescue: off; docs/vision.md)");
   cmd->add_flag("--full-frame-edges", a->full_frame_edges,
                 "Seek edge points over the whole frame, not only around the predicted outlines (the default: the "
                 "same observations but for Canny's hysteresis through pixels outside the region, in less time; "

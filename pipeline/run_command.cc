@@ -30,7 +30,7 @@ struct RunArgs {
   int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10,
       edge_candidates = DetectorOptions{}.edge_candidates;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10;
-  bool overlays = false, force = false, width_rescue = false, edge_samples_given = false;
+  bool overlays = false, force = false, width_rescue = DetectorOptions{}.width_rescue, edge_samples_given = false;
 };
 
 void RunRun(const RunArgs& a) {
@@ -144,9 +144,9 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--edge-candidates", a->edge_candidates,
                   "Lines each outline's band may offer the width check (sgcal detect --edge-candidates; default 3)")
       ->check(CLI::Range(1, 8));
-  cmd->add_flag("--width-rescue", a->width_rescue,
+  cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "
-                "detect --width-rescue; off by default)");
+                "detect --width-rescue; on by default, --no-width-rescue: off)");
   cmd->add_option("--axis-point", a->axis_point, "Axis point for eq. 6: ls (default) or svd")->check(CLI::IsMember({"ls", "svd"}));
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat")->check(CLI::IsMember({"photoreal", "flat"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement (default 3)")->check(CLI::Range(1, 100));

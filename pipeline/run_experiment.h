@@ -34,7 +34,7 @@ namespace sgcal {
 struct RunExperimentOptions {
   std::vector<CalibrationMethod> methods = {CalibrationMethod::kMaximumLikelihood, CalibrationMethod::kPaper};
   DetectorKind detector = DetectorKind::kModelStep;
-  bool width_rescue = false;  // DetectorOptions::width_rescue
+  bool width_rescue = DetectorOptions{}.width_rescue;  // DetectorOptions::width_rescue
   int edge_candidates = DetectorOptions{}.edge_candidates;  // DetectorOptions::edge_candidates
   AxisPoint axis_point = AxisPoint::kLs;
   Shading shading = Shading::kPhotoreal;

@@ -93,7 +93,8 @@ def main():
     ap.add_argument("--samples", type=int, default=12)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--methods", default="ml", help="sgcal run --methods (default ml: the targets are method ml's)")
-    ap.add_argument("--width-rescue", action="store_true", help="sgcal run --width-rescue (docs/vision.md)")
+    ap.add_argument("--no-width-rescue", action="store_true",
+                    help="sgcal run --no-width-rescue: no second try at a leg of inconsistent width (docs/vision.md)")
     ap.add_argument("--edge-candidates", type=int, default=None,
                     help="sgcal run --edge-candidates N (default: sgcal's own; docs/vision.md)")
     a = ap.parse_args()
@@ -114,7 +115,7 @@ def main():
         proc = subprocess.run([a.sgcal, "run", "--scene", scene, "--out", run_dir, "--shots", str(a.shots),
                                "--samples", str(a.samples), "--threads", str(a.threads),
                                "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
-                              + (["--width-rescue"] if a.width_rescue else [])
+                              + (["--no-width-rescue"] if a.no_width_rescue else [])
                               + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0

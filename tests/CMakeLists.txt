@@ -136,13 +136,14 @@ if(SGCAL_BUILD_RENDER)
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json
            ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py)
   set_tests_properties(cli.detect_truth_report PROPERTIES DEPENDS cli.render_flat)
-  # --width-rescue on clean images: every leg is found at the first try, so the observations are byte-identical
-  # to the default detector's and the flat-render bounds hold (docs/vision.md).
-  add_test(NAME cli.detect_width_rescue COMMAND /bin/sh -c "\"$0\" -q detect --width-rescue --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\" && cmp \"$2\" \"$5\""
-           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_width_rescue_obs.json
-           ${CMAKE_CURRENT_BINARY_DIR}/cli_width_rescue_truth.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py
+  # The first fit alone (no other lines of the bands, no second try) on clean images: every leg is found at the
+  # first try, so the observations are byte-identical to the default detector's and the flat-render bounds hold
+  # (docs/vision.md).
+  add_test(NAME cli.detect_first_fit_only COMMAND /bin/sh -c "\"$0\" -q detect --no-width-rescue --edge-candidates 1 --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\" && cmp \"$2\" \"$5\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_first_fit_only_obs.json
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_first_fit_only_truth.json ${CMAKE_CURRENT_SOURCE_DIR}/detect_truth_report_check.py
            ${CMAKE_CURRENT_BINARY_DIR}/cli_truth_report_obs.json)
-  set_tests_properties(cli.detect_width_rescue PROPERTIES DEPENDS cli.detect_truth_report)
+  set_tests_properties(cli.detect_first_fit_only PROPERTIES DEPENDS cli.detect_truth_report)
   # --profile-consistency (profiles whose own edge is off the others' left out): the flat-render bounds still hold.
   add_test(NAME cli.detect_profile_consistency COMMAND /bin/sh -c "\"$0\" -q detect --profile-consistency 2.5 --dataset \"$1\" --out \"$2\" --truth-report \"$3\" >/dev/null && /usr/bin/python3 \"$4\" \"$3\""
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/cli_consistency_obs.json

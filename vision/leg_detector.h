@@ -75,12 +75,14 @@ struct DetectorOptions {
   // farther from its prediction is refitted by the step fit alone, started where the other, measured outline
   // and the predicted width put it; kept when its step is at least 5x the image noise high, the step model
   // explains its profiles (residual RMS <= 2x the noise), min_points of the band's edge points lie within
-  // 1 px of it and the width is then consistent (leg_detector.cc). Off by default: on the generalisation
-  // suite it finds 1-30 more legs per scene and lowers method ml's dX on 5 of 8 scenes (worse on one), but
-  // on the small run's images (seeds 1-8) the outlines it adds carry offsets of ~0.08 px or tilts of
-  // 0.1-0.3 px along the leg and ml's dX is 1.7-2.2x worse on 3 of 8 seeds (mean 0.180 -> 0.215 mm;
-  // docs/vision.md).
-  bool width_rescue = false;
+  // 1 px of it and the width is then consistent (leg_detector.cc). Tried after the bands' other lines
+  // (edge_candidates), for the legs whose weak outline gives no edge points of its own. On by default since
+  // 2026-12-22: after the other lines, on the same images, the generalisation suite's scenes 1-8 find 0-22
+  // more legs and method ml's dX is lower on 5 of 8 (geometric mean ratio 0.93; scene 1 0.31 -> 0.41 mm,
+  // scene 8 0.105 -> 0.066), the small run's seeds 1-8 gain 0-2 legs (mean dX 0.213 -> 0.210 mm) and the
+  // default run is byte-identical. Alone (before the other lines existed) it made the small run's mean dX
+  // 0.180 -> 0.215 mm, which kept it off until then (docs/vision.md).
+  bool width_rescue = true;
   StepFitOptions step;  // kModelStep
   // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
   // silhouette a cylinder's normal turns as sqrt(distance), so does any shading. Off by default: on six

@@ -379,12 +379,15 @@ TEST(LegDetectorTest, NoLegTheTruthCallsOccludedIsReportedOk) {
 // outline offset RMS 0.28 px, worst 1.65 px (0.12 / 0.64 px with the three checks); on random scene 1's run
 // 2.2 px at one end (docs/vision.md).
 TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
-  // Variant 0: the default model detector; 1: the same with the second try at a leg of inconsistent width
-  // (DetectorOptions::width_rescue); 2: the default with the whole frame's edges instead of the search region's
-  // (DetectorOptions::full_frame_edges); all on the same images, variant 0 visited first.
+  // Variant 0: the model detector with the first fit alone (edge_candidates 1, no width_rescue); 1: the
+  // default, where a leg of inconsistent width tries its bands' other lines, then a second try
+  // (DetectorOptions::edge_candidates, width_rescue); 2: variant 0 with the whole frame's edges instead of the
+  // search region's (DetectorOptions::full_frame_edges); all on the same images, variant 0 visited first.
   DetectorOptions first_fit_only, model, full_frame;
-  first_fit_only.kind = model.kind = full_frame.kind = DetectorKind::kModelStep;
-  model.width_rescue = true;
+  first_fit_only.kind = model.kind = DetectorKind::kModelStep;
+  first_fit_only.edge_candidates = 1;
+  first_fit_only.width_rescue = false;
+  full_frame = first_fit_only;
   full_frame.full_frame_edges = true;
   struct Tally {
     int fully_visible = 0, found = 0, samples = 0;
@@ -435,8 +438,8 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
                          }
                        });
   std::printf("[ figures  ] random scenes 1-3, 2 poses, photoreal + noise, exact model: %d/%d fully visible legs "
-              "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%); with the second try at "
-              "legs of inconsistent width %d/%d, offset RMS %.4f px, worst %.3f px; the %d legs it adds: offset RMS "
+              "found; outline offset RMS %.4f px, worst %.3f px (%d samples at 10/50/90 %%); with the other lines "
+              "and the second try at legs of inconsistent width (the default) %d/%d, offset RMS %.4f px, worst %.3f px; the %d legs it adds: offset RMS "
               "%.4f px, worst %.3f px\n",
               tally[0].found, tally[0].fully_visible, tally[0].rms(), tally[0].worst_offset, tally[0].samples,
               tally[1].found, tally[1].fully_visible, tally[1].rms(), tally[1].worst_offset, rescued.found,
@@ -451,7 +454,8 @@ TEST(LegDetectorTest, VariedPhotorealScenesReportNoOutlineOnAnotherEdge) {
   // other outline's own error and the 10/90 % samples lying beyond the checked stretch, 1.5 px.
   EXPECT_LT(tally[0].worst_offset, 1.5);
   EXPECT_LT(tally[1].worst_offset, 1.5);
-  // The second try finds legs (52 -> 71 of 88 when written), and what it adds is held to the same bound.
+  // The fallbacks find legs (52 -> 71 of 88 with the second try alone, when written), and what they add is
+  // held to the same bound.
   EXPECT_GE(tally[1].found, tally[0].found + 5);
   EXPECT_LT(rescued.worst_offset, 1.5);
   // The search region loses next to nothing against the whole frame's edges: at most a leg in 50 (a weak

@@ -63,7 +63,7 @@ PinholeIntrinsics Camera() {
   return k;
 }
 
-// With the first fit alone (edge_candidates 1) the leg is given up: one line lies on the other edge, 5 px
+// With the first fit alone (edge_candidates 1, no second try) the leg is given up: one line lies on the other edge, 5 px
 // off, so the pair's width is wrong. With the band's further lines, the pair of the predicted width is the
 // true outlines: the leg is measured on them, by both sub-pixel detectors, within 0.1 px (the noise's share
 // over ~400 edge points is ~0.01 px; the step fit's blur and ramps on a 1-px-sampled step ~0.05 px).
@@ -74,6 +74,7 @@ TEST(LegDetectorTest, ALineOnAnotherEdgeGivesWayToTheOutlineOfThePredictedWidth)
     for (const DetectorKind kind : {DetectorKind::kDevernayTls, DetectorKind::kModelStep}) {
       DetectorOptions o;
       o.kind = kind;
+      o.width_rescue = false;  // the bands' lines alone
       o.edge_candidates = 1;
       const std::vector<LegObservation> first = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
       ASSERT_EQ(first.size(), 1u);
