@@ -468,91 +468,71 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       const double len = (end1 - end0).norm();
       std::vector<double> where = {0.5};  // fractions of the way from end0 to end1
       if (!o.model_free && len > 2.0 * o.end_margin_px) where = {o.end_margin_px / len, 0.5, 1.0 - o.end_margin_px / len};
-      auto width_consistent = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
+      // The largest |measured - predicted| width over the checked places (px).
+      auto width_error = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
+        double worst = 0.0;
         for (const double t : where) {
           const Vec2 p = end0 + t * (end1 - end0);
-          if (std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)) > o.max_width_error_px) return false;
+          worst = std::max(worst, std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)));
         }
-        return true;
+        return worst;
+      };
+      auto width_consistent = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
+        return width_error(l0, l1) <= o.max_width_error_px;
       };
       bool consistent = width_consistent(obs.lines[0].line, obs.lines[1].line);
       if (!consistent && o.edge_candidates > 1 && !o.model_free) {
-        // One outline (or both) is on another edge of its band: the outline beside a highlight or a shading
-        // edge inside the leg, or beside a shadow or a floor edge. The band's other lines are robust fits of
-        // its points farther than kCandidateApartPx from every line found before, kept when min_points support
-        // them and they stay inside the band over the whole measured stretch (a line of edges that only
-        // crosses the band, such as a neighbouring leg's, leaves it). Of the pairs of the bands' lines (each
-        // refined as the first), the one whose width is closest to the prediction's, if within
-        // max_width_error_px, is measured.
-        struct Candidate {
-          LineFit fit;  // the robust line fit of `points`, before refinement
-          std::vector<Vec2> points;
-        };
-        std::array<std::vector<Candidate>, 2> candidates;
+        // One outline is on another edge of its band: the outline beside a highlight or a shading edge inside
+        // the leg, or beside a shadow or a floor edge. The band's other lines are robust fits of its points
+        // farther than kCandidateApartPx from every line found before, kept when min_points support them, they
+        // stay inside the band over the whole measured stretch (a line of edges that only crosses the band, such
+        // as a neighbouring leg's, leaves it) and the refinement, as the first fit's, moves them by at most
+        // half kCandidateApartPx at either end (farther, it went to another edge: the step fit's profiles
+        // reach 4 px across). Of the pairs with one line replaced, the one whose width is closest to the
+        // prediction's, if within max_width_error_px, is measured.
+        std::array<std::vector<LineFit>, 2> refined;  // [i][0]: the first fit, then the kept candidates
+        std::array<std::vector<std::vector<Vec2>>, 2> refined_points;  // their band points ([i][0] unused)
         for (size_t i = 0; i < 2; ++i) {
+          refined[i].push_back(obs.lines[i]);
+          refined_points[i].emplace_back();
           const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
           const Vec2 dir = (s1 - s0).normalized();
           const Vec2 n(leg.lines_px[i].x(), leg.lines_px[i].y());
           const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+          // Signed distance of p from line l (its normal a unit vector).
+          const auto dist = [](const Eigen::Vector3d& l, const Vec2& p) { return l.x() * p.x() + l.y() * p.y() + l.z(); };
           std::vector<Eigen::Vector3d> found = {obs.lines[i].line};
           for (int c = 1; c < o.edge_candidates; ++c) {
             std::vector<Vec2> rest;
-            for (const Vec2& p : obs.edge_points[i]) {
-              bool apart = true;
-              for (const Eigen::Vector3d& l : found)
-                apart = apart && std::abs(l.x() * p.x() + l.y() * p.y() + l.z()) > kCandidateApartPx;
-              if (apart) rest.push_back(p);
-            }
+            for (const Vec2& p : obs.edge_points[i])
+              if (std::all_of(found.begin(), found.end(), [&](const Eigen::Vector3d& l) { return std::abs(dist(l, p)) > kCandidateApartPx; }))
+                rest.push_back(p);
             if (static_cast<int>(rest.size()) < o.min_points) break;
             const auto other = FitLine(rest, line_fit_options(leg, i));
             if (!other || other->points < o.min_points) break;
-            bool in_band = true;
-            for (const Vec2& end : {from, to}) {
-              const Eigen::Vector3d& l = other->line;
-              // How far from the prediction, along its normal n, the line passes at this end.
-              const double t = -(l.x() * end.x() + l.y() * end.y() + l.z()) / (l.x() * n.x() + l.y() * n.y());
-              in_band = in_band && std::isfinite(t) && std::abs(t) <= o.band_px;
-            }
             found.push_back(other->line);
-            if (in_band) candidates[i].push_back(Candidate{*other, std::move(rest)});
-          }
-        }
-        auto width_error = [&](const Eigen::Vector3d& l0, const Eigen::Vector3d& l1) {
-          double worst = 0.0;
-          for (const double t : where) {
-            const Vec2 p = end0 + t * (end1 - end0);
-            worst = std::max(worst, std::abs(width(l0, l1, p) - width(leg.lines_px[0], leg.lines_px[1], p)));
-          }
-          return worst;
-        };
-        // [i][0]: the first fit; then the candidates, refined, with their points. A candidate that its
-        // refinement moves by more than half kCandidateApartPx at either end of the stretch has gone to
-        // another edge (the step fit's profiles reach 4 px across) and is dropped.
-        std::array<std::vector<LineFit>, 2> refined;
-        std::array<std::vector<const std::vector<Vec2>*>, 2> refined_points;
-        for (size_t i = 0; i < 2; ++i) {
-          refined[i].push_back(obs.lines[i]);
-          refined_points[i].push_back(&obs.edge_points[i]);
-          const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
-          const Vec2 dir = (s1 - s0).normalized();
-          const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
-          for (const Candidate& c : candidates[i]) {
-            LineFit f = c.fit;
+            const Eigen::Vector3d& l = other->line;
+            bool keep = true;
+            for (const Vec2& end : {from, to}) {
+              // How far from the prediction, along its normal n, the line passes at this end.
+              const double t = -dist(l, end) / (l.x() * n.x() + l.y() * n.y());
+              keep = keep && std::isfinite(t) && std::abs(t) <= o.band_px;
+            }
+            if (!keep) continue;
+            LineFit f = *other;
             if (refine)
-              if (const auto step = refine_line(leg, i, f.line)) {
-                bool stayed = true;
+              if (const auto step = refine_line(leg, i, l)) {
                 for (const Vec2& end : {from, to}) {
-                  const Eigen::Vector3d& l = c.fit.line;
-                  const Vec2 q = end - (l.x() * end.x() + l.y() * end.y() + l.z()) * Vec2(l.x(), l.y());  // on the raw fit
-                  stayed = stayed && std::abs(step->line.dot(Eigen::Vector3d(q.x(), q.y(), 1.0))) <= 0.5 * kCandidateApartPx;
+                  const Vec2 q = end - dist(l, end) * Vec2(l.x(), l.y());  // on the unrefined line
+                  keep = keep && std::abs(dist(step->line, q)) <= 0.5 * kCandidateApartPx;
                 }
-                if (!stayed) continue;
                 f.line = step->line;
                 add_model_error(*step, &f);
               }
+            if (!keep) continue;
             orient(leg, i, &f);
             refined[i].push_back(f);
-            refined_points[i].push_back(&c.points);
+            refined_points[i].push_back(std::move(rest));
           }
         }
         size_t best0 = 0, best1 = 0;
@@ -575,7 +555,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
           for (size_t i = 0; i < 2; ++i)
             if (best[i] != 0) {
               obs.lines[i] = refined[i][best[i]];
-              obs.edge_points[i] = *refined_points[i][best[i]];
+              obs.edge_points[i] = std::move(refined_points[i][best[i]]);
               obs.h_camera[i] = (Kt * obs.lines[i].line).normalized();
             }
           consistent = true;
