@@ -116,7 +116,7 @@ def main():
                                "--samples", str(a.samples), "--threads", str(a.threads),
                                "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
                               + (["--no-width-rescue"] if a.no_width_rescue else [])
-                              + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates else []),
+                              + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates is not None else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:

@@ -63,10 +63,12 @@ PinholeIntrinsics Camera() {
   return k;
 }
 
-// With the first fit alone (edge_candidates 1, no second try) the leg is given up: one line lies on the other edge, 5 px
-// off, so the pair's width is wrong. With the band's further lines, the pair of the predicted width is the
-// true outlines: the leg is measured on them, by both sub-pixel detectors, within 0.1 px (the noise's share
-// over ~400 edge points is ~0.01 px; the step fit's blur and ramps on a 1-px-sampled step ~0.05 px).
+// With the first fit alone (edge_candidates 1, no second try) the leg is given up: one line lies on the other
+// edge, 5 px off, so the pair's width is wrong. With the band's further lines, the pair of the predicted width
+// is the true outlines: the leg is measured on them, by both sub-pixel detectors, within 0.05 px at 10/50/90 %
+// of its length. A point-sampled step has no bias; what is left is the noise's: the replaced line rests on
+// ~110 points of a 15-grey-level step in noise 1 and tilts by up to 0.018 px at its ends (this seed), the
+// others by less; 0.05 px is under 3x that, a tenth of the 5 px to the other edge.
 TEST(LegDetectorTest, ALineOnAnotherEdgeGivesWayToTheOutlineOfThePredictedWidth) {
   for (const Clutter clutter : {Clutter::kShadingInside, Clutter::kEdgeOutside}) {
     const cv::Mat image = LegImage(clutter);
@@ -82,12 +84,12 @@ TEST(LegDetectorTest, ALineOnAnotherEdgeGivesWayToTheOutlineOfThePredictedWidth)
       o.edge_candidates = 3;
       const std::vector<LegObservation> obs = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
       ASSERT_EQ(obs.size(), 1u);
-          ASSERT_EQ(obs[0].status, LegStatus::kOk) << what << ", " << ToString(kind) << ": " << ToString(obs[0].reason);
+      ASSERT_EQ(obs[0].status, LegStatus::kOk) << what << ", " << ToString(kind) << ": " << ToString(obs[0].reason);
       for (size_t i = 0; i < 2; ++i) {
         const Eigen::Vector3d& l = obs[0].lines[i].line;
         for (const double y : {30.0, 120.0, 210.0}) {
           const double x_true = i == 0 ? 79.5 : 99.5;
-          EXPECT_LT(std::abs(l.x() * x_true + l.y() * y + l.z()), 0.1)
+          EXPECT_LT(std::abs(l.x() * x_true + l.y() * y + l.z()), 0.05)
               << what << ", " << ToString(kind) << ", line " << i << ", y " << y;
         }
       }
