@@ -30,6 +30,7 @@ struct RenderArgs {
   int threads = 2;
   double encoder_noise_um = 0.0, joint_clearance_um = 0.0;
   bool force = false;
+  bool reflections = false;
 };
 
 void RunRender(const RenderArgs& a) {
@@ -43,6 +44,7 @@ void RunRender(const RenderArgs& a) {
   o.render.edge_samples = a.edge_samples;
   o.render.depth = a.depth;
   o.render.masks = a.masks;
+  o.render.reflections = a.reflections;
   o.shots = a.shots;
   o.image_format = a.format;
   o.exr = a.exr;
@@ -56,6 +58,7 @@ void RunRender(const RenderArgs& a) {
   if (o.render.shading == Shading::kPhotoreal) {  // fail fast: no leg out of the noise on some camera
     ContrastCheckOptions check;
     check.backend = o.render.backend;
+    check.reflections = o.render.reflections;
     check.scene_file = a.scene_file;
     for (const std::string& w : CheckOutlineContrast(scene, check).warnings) LogInfo("warning: {}", w);
   }
@@ -82,6 +85,10 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "Seed for the pose plan and all noise (default: the scene's)");
   cmd->add_option("--shading", a->shading, "photoreal (default) or flat (constant values, no lighting, no noise)")
       ->check(CLI::IsMember({"photoreal", "flat"}));
+  cmd->add_flag("--reflections", a->reflections,
+                "Photoreal: the environment as a path tracer sees it (metal mirrors the floor, the plates and the sky "
+                "through its rough lobe with Fresnel; Burley diffuse), closer to Blender Cycles at the outlines "
+                "(docs/render.md); off by default: the detector is less accurate on such images (issue 15)");
   cmd->add_option("--backend", a->backend, "OpenGL backend: osmesa (default) or egl (surfaceless)")
       ->check(CLI::IsMember({"osmesa", "egl"}));
   cmd->add_option("--shots", a->shots, "Images per pose and placement, each with its own noise (default 1)")

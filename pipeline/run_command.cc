@@ -30,7 +30,7 @@ struct RunArgs {
   int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10,
       edge_candidates = DetectorOptions{}.edge_candidates;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10;
-  bool overlays = false, force = false, width_rescue = DetectorOptions{}.width_rescue, edge_samples_given = false;
+  bool overlays = false, force = false, reflections = false, width_rescue = DetectorOptions{}.width_rescue, edge_samples_given = false;
 };
 
 void RunRun(const RunArgs& a) {
@@ -54,6 +54,7 @@ void RunRun(const RunArgs& a) {
     throw InputError(fmt::format("--edge-samples: expected 0 with --samples {} (the edge passes refine the one pass of "
                                  "--samples 1), got {}", a.samples, a.edge_samples));
   o.edge_samples = a.samples > 1 ? 0 : a.edge_samples;
+  o.reflections = a.reflections;
   o.threads = a.threads;
   o.accuracy_poses = a.accuracy_poses;
   o.perturbation_m = a.perturbation_mm * 1e-3;
@@ -162,6 +163,8 @@ void AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(0.0, 9999.0));
   cmd->add_option("--accuracy-poses", a->accuracy_poses, "Random poses for dX, dE (default 10)")->check(CLI::Range(1, 100000));
   cmd->add_option("--threads", a->threads, "Worker threads (default 2); results do not depend on it")->check(CLI::Range(1, 64));
+  cmd->add_flag("--reflections", a->reflections,
+                "Render with the environment as a path tracer sees it (sgcal render --reflections; off by default)");
   cmd->add_flag("--overlays", a->overlays, "Also write Figure 4-style overlays into OUT/overlays");
   cmd->callback([a] { RunRun(*a); });
 }

@@ -161,6 +161,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   if (o.shading == Shading::kPhotoreal) {
     ContrastCheckOptions check;
     check.scene_file = o.scene_file;
+    check.reflections = o.reflections;
     for (const std::string& w : CheckOutlineContrast(scene, check).warnings) LogInfo("warning: {}", w);
   }
 
@@ -179,6 +180,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   d.render.shading = o.shading;
   d.render.samples_per_pixel = o.samples_per_pixel;
   d.render.edge_samples = o.edge_samples;
+  d.render.reflections = o.reflections;
   d.shots = o.shots;
   d.threads = o.threads;
   d.encoder_noise_m = o.encoder_noise_m;
@@ -222,6 +224,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"shots", o.shots},
               {"samples_per_pixel", o.samples_per_pixel},
               {"edge_samples", o.edge_samples},
+              {"reflections", o.reflections},
               {"perturbation_m", o.perturbation_m},
               {"encoder_noise_m", o.encoder_noise_m},
               {"joint_clearance_m", o.joint_clearance_m},

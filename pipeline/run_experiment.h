@@ -44,6 +44,7 @@ struct RunExperimentOptions {
   // 0.044 vs 0.041 mm) in 25 s of rendering instead of 39 s. samples_per_pixel > 1 needs edge_samples = 0.
   int samples_per_pixel = 1;
   int edge_samples = 12;
+  bool reflections = false;  // RenderOptions::reflections: the environment as a path tracer sees it
   int threads = 2;
   int accuracy_poses = 10;
   double perturbation_m = 2e-3;

@@ -57,6 +57,7 @@ ContrastReport CheckOutlineContrast(const Scene& scene, const ContrastCheckOptio
   ro.masks = true;
   ro.shadow_map_size = options.shadow_map_size;
   ro.backend = options.backend;
+  ro.reflections = options.reflections;
   Renderer renderer(ro);
   const Iso3& home = scene.platform.T_base_effector_home();
   const PerLeg<double> q = InverseKinematics(scene.platform, home).encoder_m;

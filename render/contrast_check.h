@@ -38,6 +38,7 @@ struct ContrastCheckOptions {
   double fail_below_ratio = 1.0;  // a camera none of whose legs reaches it is refused
   int shadow_map_size = 1024;
   GlBackend backend = GlBackend::kOsmesa;
+  bool reflections = false;       // RenderOptions::reflections, as the dataset will be rendered
   std::string scene_file;         // for messages: the scene's file (empty: "scene 'NAME'")
   std::string Validate() const;   // empty when usable
 };

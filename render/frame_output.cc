@@ -139,6 +139,7 @@ nlohmann::json ImageTruthJson(const std::string& image_path, int bits, const Ren
                       {"samples_per_pixel", options.samples_per_pixel},
                       {"backend", ToString(options.backend)}};
   if (options.edge_samples > 0) j["edge_samples"] = options.edge_samples, j["edge_band_px"] = options.edge_band_px;
+  if (options.reflections && options.shading == Shading::kPhotoreal) j["reflections"] = true;
   if (options.shading == Shading::kFlat) {
     nlohmann::json values = nlohmann::json::object();
     for (int m = 0; m < kNumMaterialSlots; ++m) values[MaterialParts()[static_cast<size_t>(m)]] = kFlatValues[m];

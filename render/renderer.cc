@@ -287,6 +287,15 @@ struct Renderer::Frame {
   std::vector<size_t> far_to_near;           // the cylinders in drawing order
   std::vector<const Light*> lights;          // point and area lights, at most kMaxLights
   Eigen::Matrix4f light_vp[kMaxLights];      // their shadow-map view-projections
+  // What the environment's specular term sees in mirror directions (shaders.cc, Incoming): the floor's
+  // square, the base plate's top and the effector plate's underside, in the camera frame.
+  struct Reflector {
+    Vec3 point_camera, normal_camera;
+    double size_m = 0.0;
+    bool square = false;
+    int material = 0;
+  };
+  std::vector<Reflector> reflectors;
 };
 
 RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const PinholeIntrinsics& k,
@@ -347,6 +356,17 @@ RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const P
   for (const Light& l : scene.lights)
     if (l.type != Light::Type::kEnvironment && f.lights.size() < kMaxLights) f.lights.push_back(&l);
   if (!f.flat && !f.lights.empty()) DrawShadowMaps(f, T_base_effector);
+  {
+    const Platform& platform = scene.platform;
+    const double joint_r = platform.leg().joint_radius_m;
+    const auto add = [&f](const Vec3& point_base, const Vec3& normal_base, double size_m, bool square, int material) {
+      f.reflectors.push_back({f.T_camera_base * point_base, f.T_camera_base.linear() * normal_base, size_m, square, material});
+    };
+    if (options_.mesh.floor) add(Vec3(0, 0, FloorHeight(platform)), Vec3::UnitZ(), options_.mesh.floor_half_size_m, true, kFloor);
+    add(Vec3(0, 0, -joint_r), Vec3::UnitZ(), platform.plates().base_radius_m, false, kBasePlate);
+    add(T_base_effector * Vec3(0, 0, joint_r), -(T_base_effector.linear() * Vec3::UnitZ()),
+        platform.plates().effector_radius_m, false, kEffectorPlate);
+  }
   SetSharedUniforms(f);
   const unsigned image_fbo = AccumulatePasses(f, options_.samples_per_pixel);
   RenderedImage out = ReadBack(f, image_fbo);
@@ -496,6 +516,22 @@ void Renderer::SetSharedUniforms(const Frame& f) {
     const Vec3 t_base_camera = f.camera.T_base_camera.translation();
     gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
+    gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera_env"), static_cast<float>(t_base_camera.x()),
+                 static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_reflections"), options_.reflections ? 1 : 0);
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_num_reflectors"), static_cast<GLint>(f.reflectors.size()));
+    for (size_t i = 0; i < f.reflectors.size(); ++i) {
+      const std::string idx = fmt::format("[{}]", i);
+      const Frame::Reflector& r = f.reflectors[i];
+      gl.Uniform3f(gl.GetUniformLocation(program, ("u_reflector_point" + idx).c_str()), static_cast<float>(r.point_camera.x()),
+                   static_cast<float>(r.point_camera.y()), static_cast<float>(r.point_camera.z()));
+      gl.Uniform3f(gl.GetUniformLocation(program, ("u_reflector_normal" + idx).c_str()),
+                   static_cast<float>(r.normal_camera.x()), static_cast<float>(r.normal_camera.y()),
+                   static_cast<float>(r.normal_camera.z()));
+      gl.Uniform1f(gl.GetUniformLocation(program, ("u_reflector_size" + idx).c_str()), static_cast<float>(r.size_m));
+      gl.Uniform1i(gl.GetUniformLocation(program, ("u_reflector_square" + idx).c_str()), r.square ? 1 : 0);
+      gl.Uniform1i(gl.GetUniformLocation(program, ("u_reflector_material" + idx).c_str()), r.material);
+    }
     gl.Uniform1f(gl.GetUniformLocation(program, "u_image_height"), static_cast<float>(f.H));
     gl.Uniform1i(gl.GetUniformLocation(program, "u_prefilter"), f.analytic ? 1 : 0);
     for (size_t i = 0; i < f.lights.size(); ++i) {

@@ -63,6 +63,12 @@ struct RenderOptions {
   // and replace the first pass's values there. 0: off.
   int edge_samples = 0;
   double edge_band_px = 6.0;
+  // Photoreal: the environment as a path tracer sees it (shaders.cc, Radiance): metal mirrors the floor,
+  // the plates and the sky through the GGX lobe with Fresnel (a dark rim where a leg mirrors the base
+  // plate, the low sky or a shadow), Burley's diffuse, the sky's exact irradiance; the intensity across
+  // outlines closer to Blender Cycles' (docs/render.md). false (the default): the sky at the normal,
+  // whatever the view, the images of before 2026-12-22 bit for bit.
+  bool reflections = false;
   MeshOptions mesh;
   std::string Validate() const;  // empty when usable
 };

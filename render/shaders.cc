@@ -47,9 +47,20 @@ uniform mat4 u_light_vp[4];        // base frame -> light clip
 uniform sampler2DShadow u_shadow[4];
 uniform vec3 u_env_radiance;
 uniform mat3 u_R_base_camera;
+uniform vec3 u_t_base_camera_env;  // base-frame position of the camera centre (reflections: the floor's square)
+uniform int u_reflections;         // 1: the environment as a path tracer sees it (Radiance), 0: the sky at the normal
+uniform int u_num_reflectors;      // the floor and the plates' faces, seen in mirror directions
+uniform vec3 u_reflector_point[3];   // camera frame: the face's centre
+uniform vec3 u_reflector_normal[3];  // camera frame, unit, outward (towards what sees it)
+uniform float u_reflector_size[3];   // disc radius (m), or the square's half side
+uniform int u_reflector_square[3];   // 1: a square with sides along base x and y (the floor)
+uniform int u_reflector_material[3];
 layout(location = 0) out vec4 o_out;
 
 const float PI = 3.14159265358979;
+#ifndef SGCAL_ENV_SAMPLES
+#define SGCAL_ENV_SAMPLES 8
+#endif
 
 uint Hash(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
@@ -68,6 +79,71 @@ float Shadow(int i, vec3 p_base) {
   vec3 uvz = (c.xyz / c.w) * 0.5 + 0.5;
   if (c.w <= 0.0 || any(lessThan(uvz.xy, vec2(0.0))) || any(greaterThan(uvz.xy, vec2(1.0)))) return 1.0;
   return texture(u_shadow[i], vec3(uvz.xy, uvz.z - 0.0005));  // 2x2 percentage-closer filter
+}
+
+// The split sum's environment BRDF F0 A + B: Schlick's Fresnel integrated over the GGX lobe (Karis
+// 2014's analytic fit in roughness and n.v).
+vec3 EnvBrdf(vec3 F0, float rough, float nv) {
+  vec4 r4 = rough * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
+  float a004 = min(r4.x * r4.x, exp2(-9.28 * nv)) * r4.x + r4.y;
+  vec2 AB = vec2(-1.04, 1.04) * a004 + r4.zw;
+  return F0 * AB.x + AB.y;
+}
+
+vec3 Sky(vec3 d_camera) {
+  return u_env_radiance * (0.35 + 0.65 * clamp(0.5 + 0.5 * (u_R_base_camera * d_camera).z, 0.0, 1.0));
+}
+
+// The sky's irradiance over pi on a surface of normal n (camera frame), the lower half of the sky
+// included: for radiance c (a + b z), a = 0.675, b = 0.325, it is c (a + 2 b n_z / 3).
+vec3 SkyIrradiance(vec3 n_camera) {
+  return u_env_radiance * (0.675 + 0.21666667 * (u_R_base_camera * n_camera).z);
+}
+
+// The radiance arriving at p (camera frame) from direction d: the nearest reflector that the ray meets
+// (its diffuse radiance, lit by the lights through their shadow maps and by the sky, textures at
+// their mean), else the sky.
+vec3 Incoming(vec3 p, vec3 d) {
+  float best = 1e30;
+  int hit = -1;
+  vec3 h_best = vec3(0.0);
+  for (int i = 0; i < 3; ++i) {
+    if (i >= u_num_reflectors) break;
+    float den = dot(u_reflector_normal[i], d);
+    if (den >= -1e-6) continue;
+    float t = dot(u_reflector_point[i] - p, u_reflector_normal[i]) / den;
+    if (t <= 1e-6 || t >= best) continue;
+    vec3 h = p + t * d;
+    vec3 e = u_R_base_camera * (h - u_reflector_point[i]);
+    bool inside = u_reflector_square[i] != 0 ? max(abs(e.x), abs(e.y)) <= u_reflector_size[i]
+                                             : dot(e, e) <= u_reflector_size[i] * u_reflector_size[i];
+    if (!inside) continue;
+    best = t;
+    hit = i;
+    h_best = h;
+  }
+  if (hit < 0) return Sky(d);
+  int m = u_reflector_material[hit];
+  vec3 n = u_reflector_normal[hit];
+  vec3 h_base = u_R_base_camera * h_best + u_t_base_camera_env;
+  vec3 e = vec3(0.0);
+  for (int i = 0; i < 4; ++i) {
+    if (i >= u_num_lights) break;
+    vec3 Ld = u_light_pos[i] - h_best;
+    float d2 = dot(Ld, Ld);
+    float nl = dot(n, Ld) / sqrt(d2);
+    if (nl <= 0.0) continue;
+    vec3 power = u_light_power[i] / d2;
+    if (u_light_type[i] == 1) power *= max(dot(u_light_normal[i], -Ld / sqrt(d2)), 0.0);
+    e += power * nl * Shadow(i, h_base) / PI;
+  }
+  e += SkyIrradiance(n);
+  // Burley's view factor towards the ray's origin (the lobe of Radiance's diffuse term, light side
+  // averaged as for the sky)
+  float nv = clamp(-dot(n, d), 0.0, 1.0), fv = 1.0 - nv;
+  float fd90 = 0.5 + u_roughness[m] * (1.0 + nv);
+  e *= (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
+  return e * u_base_color[m] * (1.0 - u_metallic[m]) + Sky(reflect(d, n)) * EnvBrdf(mix(vec3(0.04), u_base_color[m], u_metallic[m]), u_roughness[m], nv);
 }
 
 // `footprint` is the pixel's extent in texture units: x in streaks of the
@@ -137,13 +213,60 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     float f2 = f1 * f1;
     vec3 F = F0 + (1.0 - F0) * (f2 * f2 * f1);
     vec3 spec = D * G * F / (4.0 * nv * nl);
-    vec3 kd = (1.0 - F) * (1.0 - metallic);
+    // Diffuse: Burley's (Disney) lobe, whose retro-reflection brightens rough surfaces seen or lit
+    // at grazing angles (as Cycles' Principled BSDF): fd90 = 0.5 + 2 roughness (l.h)^2.
+    float lh = max(dot(L, H), 0.0);
+    float fd90 = 0.5 + 2.0 * rough * lh * lh;
+    float fl = 1.0 - nl, fv = 1.0 - nv;
+    float burley = (1.0 + (fd90 - 1.0) * fl * fl * fl * fl * fl) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
+    vec3 kd = (1.0 - F) * (1.0 - metallic) * (u_reflections != 0 ? burley : 1.0);
     color += (kd * albedo / PI + spec) * power * nl * Shadow(i, p_base);
   }
-  // Environment: a sky that is brighter above, darker towards the floor.
-  vec3 n_base = u_R_base_camera * N;
-  vec3 env = u_env_radiance * (0.35 + 0.65 * clamp(0.5 + 0.5 * n_base.z, 0.0, 1.0));
-  color += env * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
+  // Environment: the sky's radiance 0.35 + 0.65 (0.5 + 0.5 z), z up in the base frame. Without
+  // u_reflections (the default), the sky at the normal times albedo (1 - metallic) + F0 (1 -
+  // roughness / 2), whatever the view. With it (RenderOptions::reflections), as a path tracer sees
+  // it: diffuse, the sky's irradiance through Burley's lobe; specular (split sum, Karis 2013), the
+  // mean radiance that the GGX lobe's mirror directions see (the nearest reflector, else the sky)
+  // times the environment BRDF F0 A + B, Schlick's Fresnel integrated over the lobe (Karis 2014's
+  // analytic fit of A, B in roughness and n.v). So a metal leg mirrors the floor, the plates and the
+  // low sky, and brightens towards grazing.
+  if (u_reflections == 0) {
+    vec3 n_base = u_R_base_camera * N;
+    vec3 env = u_env_radiance * (0.35 + 0.65 * clamp(0.5 + 0.5 * n_base.z, 0.0, 1.0));
+    color += env * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
+    return color;
+  }
+  vec3 env = SkyIrradiance(N);
+  {  // Burley's lobe averaged over the sky's directions (l = n: (l.h)^2 = (1 + n.v) / 2; the n.l-weighted
+     // mean of (1 - n.l)^5 is 1/21)
+    float fd90 = 0.5 + rough * (1.0 + nv);
+    float fv = 1.0 - nv;
+    float burley = (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
+    color += env * albedo * (1.0 - metallic) * burley;
+  }
+  // The lobe's mean incoming radiance: SGCAL_ENV_SAMPLES GGX-distributed half vectors about N (a fixed
+  // Hammersley set: deterministic, no noise), their mirror directions weighted by n.l (the split sum's
+  // prefiltered environment); dielectrics (F0 = 0.04) take the mirror direction alone.
+  vec3 T1 = normalize(abs(N.z) < 0.9 ? cross(N, vec3(0.0, 0.0, 1.0)) : cross(N, vec3(1.0, 0.0, 0.0)));
+  vec3 T2 = cross(N, T1);
+  vec3 lobe = vec3(0.0);
+  float lobe_w = 0.0;
+  int n_env = metallic >= 0.5 ? SGCAL_ENV_SAMPLES : 1;  // dielectrics: F0 = 0.04, one direction suffices
+  for (int s = 0; s < n_env; ++s) {
+    float u1 = n_env == 1 ? 0.0 : (float(s) + 0.5) / float(n_env);
+    float u2 = float(bitfieldReverse(uint(s))) * 2.3283064365386963e-10;
+    float ct = sqrt((1.0 - u1) / (1.0 + (a2 - 1.0) * u1));
+    float st = sqrt(max(1.0 - ct * ct, 0.0));
+    float ph = 2.0 * PI * u2;
+    vec3 Hs = st * cos(ph) * T1 + st * sin(ph) * T2 + ct * N;
+    vec3 Ls = reflect(-V, Hs);
+    float w = dot(N, Ls);
+    if (w <= 0.0) continue;
+    lobe += Incoming(p_camera, Ls) * w;
+    lobe_w += w;
+  }
+  if (lobe_w <= 0.0) { lobe = Incoming(p_camera, reflect(-V, N)); lobe_w = 1.0; }
+  color += lobe / lobe_w * EnvBrdf(F0, rough, nv);
   return color;
 }
 

@@ -38,10 +38,14 @@ pi x intensity x area), environment (a sky brighter above: 0.35 + 0.65 x
 environment seen directly, as sgcal's clear colour).
 
 Sensor: the linear luminance Y (Rec. 709 weights) is blurred by the scene's
-sensor defocus (Gaussian sigma in px), scaled so that the frame's median
-matches the sgcal image's median above the black level, offset by the black
-level, given Gaussian noise of --noise-dn (seeded per frame) and quantised
-to the image's bits. Same inputs and seed, same images (Cycles' own seed is
+sensor defocus (Gaussian sigma in px), then goes through the mean of sgcal's
+sensor model (--exposure sensor, the default: vignetting, exposure, quantum
+efficiency, full well, gain, black level, response; the same radiometric
+scale as sgcal's images, whose light units these are) or is scaled so that
+the frame's median matches the sgcal image's median above the black level
+(--exposure median, and when the scene's sensor is disabled), is given
+Gaussian noise of --noise-dn (seeded per frame) and quantised to the image's
+bits. Same inputs and seed, same images (Cycles' own seed is
 the frame index plus --seed).
 """
 import argparse
@@ -75,6 +79,11 @@ def parse_args():
     p.add_argument("--frames", type=int, default=0, help="render only the first N frames (default all)")
     p.add_argument("--shot", type=int, default=None, help="render only the frames of this shot_index (default all)")
     p.add_argument("--threads", type=int, default=0, help="Cycles threads (default 0: all cores)")
+    p.add_argument("--exposure", choices=["sensor", "median"], default="sensor",
+                   help="sensor (default): the scene's sensor model without its noise (vignetting, exposure, "
+                        "quantum efficiency, full well, gain, black level, response), the same radiometric scale as "
+                        "sgcal's images; median: each frame scaled so that its median matches the sgcal image's "
+                        "(before 2026-12-22 the only way; also used when the scene's sensor is disabled)")
     p.add_argument("--flat", action="store_true",
                    help="geometry check: the observed leg bodies emit 1, everything else 0, no lights, sensor or noise; "
                         "pixel values are the bodies' coverage (scripts/blender/check_geometry.py measures the "
@@ -205,16 +214,19 @@ def material(name, m, env_floor_checker=False):
     bsdf.inputs["Metallic"].default_value = float(m.get("metallic", 0.0))
     bsdf.inputs["Roughness"].default_value = float(m.get("roughness", 0.5))
     if env_floor_checker and m.get("texture") == "checker":
-        # sgcal's floor: 5 cm cells in the base xy, albedo x (1 +- 0.15).
+        # sgcal's floor: 5 cm cells in the base xy, albedo x 1.15 where floor(x / 5 cm) + floor(y / 5 cm)
+        # is even, x 0.85 where odd. Cycles' checker has cells of one unit and gives Color1 where
+        # (|xi| even == |yi| even) == (|zi| odd): with z scaled to 0, Color1 is on the odd cells. (Before
+        # 2026-12-22 the cells were 10 cm and their phase followed the floor's height.)
         coord = nodes.new("ShaderNodeTexCoord")
         checker = nodes.new("ShaderNodeTexChecker")
         checker.inputs["Scale"].default_value = 1.0
         mapping = nodes.new("ShaderNodeMapping")
-        mapping.inputs["Scale"].default_value = (10.0, 10.0, 10.0)  # checker cell 0.5 / scale = 5 cm
+        mapping.inputs["Scale"].default_value = (20.0, 20.0, 0.0)
         links.new(coord.outputs["Object"], mapping.inputs["Vector"])
         links.new(mapping.outputs["Vector"], checker.inputs["Vector"])
-        checker.inputs["Color1"].default_value = [c * 1.15 for c in rgb[:3]] + [1.0]
-        checker.inputs["Color2"].default_value = [c * 0.85 for c in rgb[:3]] + [1.0]
+        checker.inputs["Color1"].default_value = [c * 0.85 for c in rgb[:3]] + [1.0]
+        checker.inputs["Color2"].default_value = [c * 1.15 for c in rgb[:3]] + [1.0]
         links.new(checker.outputs["Color"], bsdf.inputs["Base Color"])
     return mat
 
@@ -328,6 +340,32 @@ def set_camera(cam, K, width, height, T_camera_base):
 
 
 # ---------------------------------------------------------------- images
+
+def sensor_mean_dn(Y, sensor, stored_bits, scene_path):
+    """The mean of render/sensor_model.cc's response to luminance Y (defocus already applied): photons
+    exposure_photons x V(r) x Y, V(r) = 1 - vignetting (r / r_corner)^2 about the image centre; charge
+    qe x photons, at most full_well_e; DN = gain x charge + black level, through the response
+    (gamma), at most 2^bits - 1; stored at stored_bits (16 when exposures are averaged). Returns the
+    DN and the scale at the centre (DN per unit of luminance)."""
+    def field(name):
+        if name not in sensor:
+            fail("%s: field 'sensor.%s': expected a value (the dataset's scene file is written in full)" % (scene_path, name))
+        return float(sensor[name])
+    photons, qe, full_well = field("exposure_photons"), field("quantum_efficiency"), field("full_well_e")
+    gain, black, gamma, vignetting = field("gain_dn_per_e"), field("black_level_dn"), field("gamma"), field("vignetting")
+    y_max = float((1 << int(field("bits"))) - 1)
+    h, w = Y.shape
+    cx, cy = 0.5 * (w - 1), 0.5 * (h - 1)
+    rr, cc = np.mgrid[0:h, 0:w]
+    V = 1.0 - vignetting * ((cc - cx) ** 2 + (rr - cy) ** 2) / (cx * cx + cy * cy)
+    e = np.clip(qe * photons * V * np.maximum(Y, 0.0), 0.0, full_well)
+    y = gain * e + black
+    if gamma != 1.0:
+        y = y_max * np.clip(y / y_max, 0.0, 1.0) ** (1.0 / gamma)
+    y = np.clip(y, 0.0, y_max)
+    out_scale = float((1 << stored_bits) - 1) / y_max
+    return y * out_scale, gain * qe * photons * out_scale
+
 
 def gaussian_blur(img, sigma):
     if sigma <= 0.0:
@@ -477,10 +515,14 @@ def main():
         scale = 1.0
         if Y is not None:
             Y = gaussian_blur(Y, float(sensor.get("defocus_sigma_px", 0.0)) if sensor.get("enabled", True) else 0.0)
-            reference = read_gray(os.path.join(a.dataset, entry["image"])) * container
-            scale = max(np.median(reference) - black, 1.0) / max(np.median(Y), 1e-12)
             rng = np.random.default_rng([a.seed, n])
-            dn = black + scale * Y + a.noise_dn * rng.standard_normal(Y.shape)
+            if a.exposure == "sensor" and sensor.get("enabled", True):
+                dn, scale = sensor_mean_dn(Y, sensor, bits, scene_path)
+                dn = dn + a.noise_dn * rng.standard_normal(Y.shape)
+            else:
+                reference = read_gray(os.path.join(a.dataset, entry["image"])) * container
+                scale = max(np.median(reference) - black, 1.0) / max(np.median(Y), 1e-12)
+                dn = black + scale * Y + a.noise_dn * rng.standard_normal(Y.shape)
         image_path = os.path.join(a.out, entry["image"])
         os.makedirs(os.path.dirname(image_path), exist_ok=True)
         write_gray(image_path, np.clip(np.rint(dn), 0.0, full), bits)
