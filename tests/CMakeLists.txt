@@ -28,7 +28,7 @@ sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/p
 set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
-    render/contrast_check_test.cc render/distortion_test.cc render/edge_band_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
+    render/contrast_check_test.cc render/distortion_test.cc render/edge_band_test.cc render/reflections_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
   list(APPEND PIPELINE_TEST_SOURCES pipeline/background_detection_test.cc pipeline/detect_test.cc pipeline/evaluate_detector_test.cc
        pipeline/import_test.cc pipeline/leg_detector_test.cc pipeline/run_experiment_test.cc)
 endif()
@@ -153,6 +153,9 @@ if(SGCAL_BUILD_RENDER)
            --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_tr_same.json
            --truth-report ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat/manifest.json)
   set_tests_properties(cli.detect_truth_report_is_input PROPERTIES DEPENDS cli.render_flat)
+  # sgcal's shading against committed Cycles frames (tests/data/cycles-small): --reflections is closer.
+  add_test(NAME render.profiles_vs_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/profiles_vs_cycles_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/profiles_vs_cycles)
   # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
   add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)
