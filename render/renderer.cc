@@ -487,6 +487,10 @@ Eigen::Matrix4f ShadowViewProjection(const Vec3& light_in_base, const Vec3& targ
          T_base_light->inverse().matrix().cast<float>();
 }
 
+// RenderOptions::reflections: the GGX lobe's mirror directions per pixel in the one pass with exact
+// coverage, and per supersampling pass (rotated from pass to pass, so that N passes average 2 N).
+constexpr int kEnvSamplesOnePass = 8, kEnvSamplesPerPass = 2;
+
 // Uniforms shared by the mesh and cylinder programs: materials, lights, camera.
 void Renderer::SetSharedUniforms(const Frame& f) {
   const GlFunctions& gl = context_->gl();
@@ -520,6 +524,8 @@ void Renderer::SetSharedUniforms(const Frame& f) {
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
     gl.Uniform1i(gl.GetUniformLocation(program, "u_reflections"), options_.reflections ? 1 : 0);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_num_reflectors"), static_cast<GLint>(f.reflectors.size()));
+    gl.Uniform1i(gl.GetUniformLocation(program, "u_env_samples"), f.analytic ? kEnvSamplesOnePass : kEnvSamplesPerPass);
+    gl.Uniform2f(gl.GetUniformLocation(program, "u_env_shift"), 0.0f, 0.0f);
     for (size_t i = 0; i < f.reflectors.size(); ++i) {
       const std::string idx = fmt::format("[{}]", i);
       const Frame::Reflector& r = f.reflectors[i];
@@ -722,6 +728,10 @@ unsigned Renderer::AccumulatePasses(Frame& f, int samples) {
           gl.Uniform3f(gl.GetUniformLocation(program, fmt::format("u_light_pos[{}]", i).c_str()),
                        static_cast<float>(pc.x()), static_cast<float>(pc.y()), static_cast<float>(pc.z()));
         }
+        // Reflections: this pass's rotation of the lobe's directions (the R2 sequence).
+        const double pass = static_cast<double>(s);
+        gl.Uniform2f(gl.GetUniformLocation(program, "u_env_shift"), static_cast<float>(pass * 0.7548776662 - std::floor(pass * 0.7548776662)),
+                     static_cast<float>(pass * 0.5698402910 - std::floor(pass * 0.5698402910)));
       }
     }
     // Shift the principal point by -s: pixel i then samples the image at i + s.

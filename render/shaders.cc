@@ -49,6 +49,8 @@ uniform vec3 u_env_radiance;
 uniform mat3 u_R_base_camera;
 uniform vec3 u_t_base_camera_env;  // base-frame position of the camera centre (reflections: the floor's square)
 uniform int u_reflections;         // 1: the environment as a path tracer sees it (Radiance), 0: the sky at the normal
+uniform int u_env_samples;         // the GGX lobe's directions in this pass (reflections)
+uniform vec2 u_env_shift;          // this pass's rotation of their Hammersley set (0 in the one pass)
 uniform int u_num_reflectors;      // the floor and the plates' faces, seen in mirror directions
 uniform vec3 u_reflector_point[3];   // camera frame: the face's centre
 uniform vec3 u_reflector_normal[3];  // camera frame, unit, outward (towards what sees it)
@@ -58,9 +60,7 @@ uniform int u_reflector_material[3];
 layout(location = 0) out vec4 o_out;
 
 const float PI = 3.14159265358979;
-#ifndef SGCAL_ENV_SAMPLES
-#define SGCAL_ENV_SAMPLES 8
-#endif
+
 
 uint Hash(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
@@ -244,17 +244,18 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     float burley = (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
     color += env * albedo * (1.0 - metallic) * burley;
   }
-  // The lobe's mean incoming radiance: SGCAL_ENV_SAMPLES GGX-distributed half vectors about N (a fixed
-  // Hammersley set: deterministic, no noise), their mirror directions weighted by n.l (the split sum's
-  // prefiltered environment); dielectrics (F0 = 0.04) take the mirror direction alone.
+  // The lobe's mean incoming radiance: u_env_samples GGX-distributed half vectors about N (a Hammersley
+  // set, rotated by u_env_shift from pass to pass: 8 in the one pass, 2 per supersampling pass, whose
+  // mean then holds 2 N of them; deterministic), their mirror directions weighted by n.l (the split
+  // sum's prefiltered environment); dielectrics (F0 = 0.04) take the mirror direction alone.
   vec3 T1 = normalize(abs(N.z) < 0.9 ? cross(N, vec3(0.0, 0.0, 1.0)) : cross(N, vec3(1.0, 0.0, 0.0)));
   vec3 T2 = cross(N, T1);
   vec3 lobe = vec3(0.0);
   float lobe_w = 0.0;
-  int n_env = metallic >= 0.5 ? SGCAL_ENV_SAMPLES : 1;  // dielectrics: F0 = 0.04, one direction suffices
+  int n_env = metallic >= 0.5 ? u_env_samples : 1;  // dielectrics: F0 = 0.04, one direction suffices
   for (int s = 0; s < n_env; ++s) {
-    float u1 = n_env == 1 ? 0.0 : (float(s) + 0.5) / float(n_env);
-    float u2 = float(bitfieldReverse(uint(s))) * 2.3283064365386963e-10;
+    float u1 = n_env == 1 ? 0.0 : fract((float(s) + 0.5) / float(n_env) + u_env_shift.x);
+    float u2 = fract(float(bitfieldReverse(uint(s))) * 2.3283064365386963e-10 + u_env_shift.y);
     float ct = sqrt((1.0 - u1) / (1.0 + (a2 - 1.0) * u1));
     float st = sqrt(max(1.0 - ct * ct, 0.0));
     float ph = 2.0 * PI * u2;
