@@ -121,6 +121,7 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
   }
   RenderOptions ro;
   ro.samples_per_pixel = options.samples_per_pixel;
+  ro.reflections = options.reflections;
   Renderer renderer(ro);
 
   // errors[(noise, detector, metric, line or leg id)] over the shots
@@ -241,7 +242,7 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
   for (const auto& [name, t] : summary.ms_per_image) timing[name] = t;
   const nlohmann::json out = {{"format", "sgcal-detector-evaluation"}, {"version", 1}, {"scene", scene.name},
                               {"camera", cam.name}, {"shots", options.shots}, {"seed", options.seed},
-                              {"rows", rows}, {"ms_per_image", timing},
+                              {"reflections", options.reflections}, {"rows", rows}, {"ms_per_image", timing},
                               {"failures", summary.failures}};
   const fs::path dir(out_dir);
   WriteTextFileAtomic((dir / "detector_evaluation.csv").string(), csv.str());

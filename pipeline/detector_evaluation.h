@@ -33,6 +33,7 @@ struct EvaluateDetectorOptions {
                                          DetectorKind::kModelStep};
   int shots = 10;
   int samples_per_pixel = 16;
+  bool reflections = false;  // RenderOptions::reflections: the environment as a path tracer sees it
   std::uint64_t seed = 1;
   std::string Validate() const;
 };

@@ -19,7 +19,7 @@ struct Args {
   std::string scene, out, noise = "0.5,1,2,4", detectors = "baseline,devernay,model";
   int shots = 10, samples = 16;
   std::uint64_t seed = 1;
-  bool force = false;
+  bool force = false, reflections = false;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -46,6 +46,7 @@ void Run(const Args& a) {
   for (const std::string& d : Split(a.detectors)) o.detectors.push_back(ParseDetectorKind(d));
   o.shots = a.shots;
   o.samples_per_pixel = a.samples;
+  o.reflections = a.reflections;
   o.seed = a.seed;
   StagedOutputDir out(a.out, OutputOptions{"--out", "evaluate-detector", a.force, {a.scene}});
   const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, out.path().string());
@@ -73,6 +74,8 @@ void AddEvaluateDetectorCommand(CLI::App& app) {
   cmd->add_option("--shots", a->shots, "Images per pose and noise level (default 10)")->check(CLI::Range(2, 10000));
   cmd->add_option("--samples", a->samples, "Render samples per pixel (default 16)")->check(CLI::Range(1, 4096));
   cmd->add_option("--seed", a->seed, "Noise seed (default 1)");
+  cmd->add_flag("--reflections", a->reflections,
+                "Render with the environment as a path tracer sees it (sgcal render --reflections; docs/render.md)");
   cmd->add_option("--out", a->out, "Output folder (replaced when it is an earlier evaluate-detector output)")->required();
   cmd->add_flag("--force", a->force, "Write into an existing folder that is not an earlier evaluate-detector output");
   cmd->callback([a] { Run(*a); });

@@ -110,6 +110,9 @@ if(SGCAL_BUILD_RENDER)
   add_test(NAME cli.detect_flat COMMAND ${CLI_TEST} 0 "180/180 legs measured" -- ${SGCAL_BIN} -q detect --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat --out ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat_obs.json)
   set_tests_properties(cli.detect_flat PROPERTIES DEPENDS cli.render_flat)
   add_test(NAME cli.evaluate_detector_bad_noise COMMAND ${CLI_TEST} 2 "--noise: expected a comma-separated list" -- ${SGCAL_BIN} evaluate-detector --noise 1,x --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
+  # --reflections reaches the renderer and is recorded (a few images: the figures are docs/commands/evaluate-detector.md's).
+  add_test(NAME cli.evaluate_detector_reflections COMMAND /bin/sh -c "\"$0\" -q evaluate-detector --reflections --noise 1 --shots 2 --samples 1 --detectors model --out \"$1\" >/dev/null && grep -q '\"reflections\": true' \"$1/detector_evaluation.json\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_reflections)
   add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
   add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
            ${SGCAL_BIN} run --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
