@@ -95,6 +95,8 @@ def main():
     ap.add_argument("--methods", default="ml", help="sgcal run --methods (default ml: the targets are method ml's)")
     ap.add_argument("--no-width-rescue", action="store_true",
                     help="sgcal run --no-width-rescue: no second try at a leg of inconsistent width (docs/vision.md)")
+    ap.add_argument("--reflections", action="store_true",
+                    help="sgcal run --reflections: the environment as a path tracer sees it (docs/render.md)")
     ap.add_argument("--edge-candidates", type=int, default=None,
                     help="sgcal run --edge-candidates N (default: sgcal's own; docs/vision.md)")
     a = ap.parse_args()
@@ -116,6 +118,7 @@ def main():
                                "--samples", str(a.samples), "--threads", str(a.threads),
                                "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
                               + (["--no-width-rescue"] if a.no_width_rescue else [])
+                              + (["--reflections"] if a.reflections else [])
                               + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates is not None else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
