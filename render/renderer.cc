@@ -520,8 +520,6 @@ void Renderer::SetSharedUniforms(const Frame& f) {
     const Vec3 t_base_camera = f.camera.T_base_camera.translation();
     gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
-    gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera_env"), static_cast<float>(t_base_camera.x()),
-                 static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
     gl.Uniform1i(gl.GetUniformLocation(program, "u_reflections"), options_.reflections ? 1 : 0);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_num_reflectors"), static_cast<GLint>(f.reflectors.size()));
     gl.Uniform1i(gl.GetUniformLocation(program, "u_env_samples"), f.analytic ? kEnvSamplesOnePass : kEnvSamplesPerPass);

@@ -47,7 +47,7 @@ uniform mat4 u_light_vp[4];        // base frame -> light clip
 uniform sampler2DShadow u_shadow[4];
 uniform vec3 u_env_radiance;
 uniform mat3 u_R_base_camera;
-uniform vec3 u_t_base_camera_env;  // base-frame position of the camera centre (reflections: the floor's square)
+uniform vec3 u_t_base_camera;      // base-frame position of the camera centre
 uniform int u_reflections;         // 1: the environment as a path tracer sees it (Radiance), 0: the sky at the normal
 uniform int u_env_samples;         // the GGX lobe's directions in this pass (reflections)
 uniform vec2 u_env_shift;          // this pass's rotation of their Hammersley set (0 in the one pass)
@@ -125,7 +125,7 @@ vec3 Incoming(vec3 p, vec3 d) {
   if (hit < 0) return Sky(d);
   int m = u_reflector_material[hit];
   vec3 n = u_reflector_normal[hit];
-  vec3 h_base = u_R_base_camera * h_best + u_t_base_camera_env;
+  vec3 h_base = u_R_base_camera * h_best + u_t_base_camera;
   vec3 e = vec3(0.0);
   for (int i = 0; i < 4; ++i) {
     if (i >= u_num_lights) break;
@@ -331,7 +331,6 @@ uniform float u_cyl_radius;
 uniform vec4 u_intrinsics;
 uniform float u_image_height;
 uniform mat4 u_projection;
-uniform vec3 u_t_base_camera;
 uniform vec3 u_line1;
 uniform vec3 u_line2;
 
