@@ -727,9 +727,8 @@ unsigned Renderer::AccumulatePasses(Frame& f, int samples) {
                        static_cast<float>(pc.x()), static_cast<float>(pc.y()), static_cast<float>(pc.z()));
         }
         // Reflections: this pass's rotation of the lobe's directions (the R2 sequence).
-        const double pass_index = static_cast<double>(s);
-        gl.Uniform2f(gl.GetUniformLocation(program, "u_env_shift"), static_cast<float>(pass_index * 0.7548776662 - std::floor(pass_index * 0.7548776662)),
-                     static_cast<float>(pass_index * 0.5698402910 - std::floor(pass_index * 0.5698402910)));
+        const auto r2 = [s](double alpha) { return static_cast<float>(std::fmod(s * alpha, 1.0)); };
+        gl.Uniform2f(gl.GetUniformLocation(program, "u_env_shift"), r2(0.7548776662), r2(0.5698402910));
       }
     }
     // Shift the principal point by -s: pixel i then samples the image at i + s.

@@ -61,7 +61,6 @@ layout(location = 0) out vec4 o_out;
 
 const float PI = 3.14159265358979;
 
-
 uint Hash(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
   return x;
@@ -88,6 +87,20 @@ vec3 EnvBrdf(vec3 F0, float rough, float nv) {
   float a004 = min(r4.x * r4.x, exp2(-9.28 * nv)) * r4.x + r4.y;
   vec2 AB = vec2(-1.04, 1.04) * a004 + r4.zw;
   return F0 * AB.x + AB.y;
+}
+
+// Burley's (Disney) diffuse lobe over Lambert's, as Cycles' Principled BSDF: its retro-reflection
+// brightens rough surfaces seen or lit at grazing angles; fd90 = 0.5 + 2 roughness (l.h)^2.
+float Burley(float fd90, float nl, float nv) {
+  float fl = 1.0 - nl, fv = 1.0 - nv;
+  return (1.0 + (fd90 - 1.0) * fl * fl * fl * fl * fl) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
+}
+
+// Burley's lobe averaged over the sky's directions, seen along n.v: with l = n, (l.h)^2 = (1 + n.v) / 2,
+// and the n.l-weighted mean of (1 - n.l)^5 is 1/21.
+float BurleySky(float rough, float nv) {
+  float fd90 = 0.5 + rough * (1.0 + nv), fv = 1.0 - nv;
+  return (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
 }
 
 vec3 Sky(vec3 d_camera) {
@@ -138,11 +151,8 @@ vec3 Incoming(vec3 p, vec3 d) {
     e += power * nl * Shadow(i, h_base) / PI;
   }
   e += SkyIrradiance(n);
-  // Burley's view factor towards the ray's origin (the lobe of Radiance's diffuse term, light side
-  // averaged as for the sky)
-  float nv = clamp(-dot(n, d), 0.0, 1.0), fv = 1.0 - nv;
-  float fd90 = 0.5 + u_roughness[m] * (1.0 + nv);
-  e *= (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
+  float nv = clamp(-dot(n, d), 0.0, 1.0);  // towards the ray's origin; the lights' side averaged as the sky's
+  e *= BurleySky(u_roughness[m], nv);
   return e * u_base_color[m] * (1.0 - u_metallic[m]) + Sky(reflect(d, n)) * EnvBrdf(mix(vec3(0.04), u_base_color[m], u_metallic[m]), u_roughness[m], nv);
 }
 
@@ -213,13 +223,11 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     float f2 = f1 * f1;
     vec3 F = F0 + (1.0 - F0) * (f2 * f2 * f1);
     vec3 spec = D * G * F / (4.0 * nv * nl);
-    // Diffuse: Burley's (Disney) lobe, whose retro-reflection brightens rough surfaces seen or lit
-    // at grazing angles (as Cycles' Principled BSDF): fd90 = 0.5 + 2 roughness (l.h)^2.
-    float lh = max(dot(L, H), 0.0);
-    float fd90 = 0.5 + 2.0 * rough * lh * lh;
-    float fl = 1.0 - nl, fv = 1.0 - nv;
-    float burley = (1.0 + (fd90 - 1.0) * fl * fl * fl * fl * fl) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
-    vec3 kd = (1.0 - F) * (1.0 - metallic) * (u_reflections != 0 ? burley : 1.0);
+    vec3 kd = (1.0 - F) * (1.0 - metallic);
+    if (u_reflections != 0) {  // diffuse through Burley's lobe
+      float lh = max(dot(L, H), 0.0);
+      kd *= Burley(0.5 + 2.0 * rough * lh * lh, nl, nv);
+    }
     color += (kd * albedo / PI + spec) * power * nl * Shadow(i, p_base);
   }
   // Environment: the sky's radiance 0.35 + 0.65 (0.5 + 0.5 z), z up in the base frame. Without
@@ -231,19 +239,10 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
   // analytic fit of A, B in roughness and n.v). So a metal leg mirrors the floor, the plates and the
   // low sky, and brightens towards grazing.
   if (u_reflections == 0) {
-    vec3 n_base = u_R_base_camera * N;
-    vec3 env = u_env_radiance * (0.35 + 0.65 * clamp(0.5 + 0.5 * n_base.z, 0.0, 1.0));
-    color += env * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
+    color += Sky(N) * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
     return color;
   }
-  vec3 env = SkyIrradiance(N);
-  {  // Burley's lobe averaged over the sky's directions (l = n: (l.h)^2 = (1 + n.v) / 2; the n.l-weighted
-     // mean of (1 - n.l)^5 is 1/21)
-    float fd90 = 0.5 + rough * (1.0 + nv);
-    float fv = 1.0 - nv;
-    float burley = (1.0 + (fd90 - 1.0) / 21.0) * (1.0 + (fd90 - 1.0) * fv * fv * fv * fv * fv);
-    color += env * albedo * (1.0 - metallic) * burley;
-  }
+  color += SkyIrradiance(N) * albedo * (1.0 - metallic) * BurleySky(rough, nv);
   // The lobe's mean incoming radiance: u_env_samples GGX-distributed half vectors about N (a Hammersley
   // set, rotated by u_env_shift from pass to pass: 8 in the one pass, 2 per supersampling pass, whose
   // mean then holds 2 N of them; deterministic), their mirror directions weighted by n.l (the split
