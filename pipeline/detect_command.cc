@@ -26,6 +26,7 @@ struct DetectArgs {
   int threads = 2, edge_candidates = DetectorOptions{}.edge_candidates;
   double model_error_scale = 3.0;
   double profile_consistency_sd = StepFitOptions{}.profile_consistency_sd;
+  double inside_reach_px = StepFitOptions{}.inside_half_width_px;
 };
 
 void RunDetect(const DetectArgs& a) {
@@ -39,6 +40,8 @@ void RunDetect(const DetectArgs& a) {
   o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
   o.detector.step.profile_consistency_sd = a.profile_consistency_sd;
+  o.detector.step.inside_half_width_px = a.inside_reach_px;
+  if (const std::string e = o.detector.Validate(); !e.empty()) throw InputError("--inside-reach-px: " + e);
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -111,6 +114,9 @@ void AddDetectCommand(CLI::App& app) {
                 "Model detector: on the leg's side of each outline a square-root shading ramp (a cylinder's normal "
                 "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "
                 "default)");
+  cmd->add_option("--inside-reach-px", a->inside_reach_px,
+                  "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; default 0: 4 px, as outside). Near a polished leg's silhouette path-traced and real images darken over the last 2-3 px, which one linear ramp over 4 px cannot follow: 2 halves the bias on Blender Cycles' images and on sgcal render --reflections', but doubles method ml's dX on sgcal's default images (docs/vision.md)")
+      ->check(CLI::Range(0.0, 4.0));
   cmd->add_option("--edge-candidates", a->edge_candidates,
                   "Lines each outline's band may offer when a leg's first pair of lines is not as wide as predicted: "
                   "the pair closest to the predicted width is measured (the outline beside a highlight or a shadow; "

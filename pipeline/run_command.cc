@@ -29,7 +29,8 @@ struct RunArgs {
   std::optional<std::uint64_t> seed;
   int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10,
       edge_candidates = DetectorOptions{}.edge_candidates;
-  double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10;
+  double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10,
+         inside_reach_px = StepFitOptions{}.inside_half_width_px;
   bool overlays = false, force = false, reflections = false, width_rescue = DetectorOptions{}.width_rescue, edge_samples_given = false;
 };
 
@@ -46,6 +47,7 @@ void RunRun(const RunArgs& a) {
   o.detector = ParseDetectorKind(a.detector);
   o.width_rescue = a.width_rescue;
   o.edge_candidates = a.edge_candidates;
+  o.inside_reach_px = a.inside_reach_px;
   o.axis_point = ParseAxisPoint(a.axis_point);
   o.shading = ParseShading(a.shading);
   o.shots = a.shots;
@@ -145,6 +147,10 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--edge-candidates", a->edge_candidates,
                   "Lines each outline's band may offer the width check (sgcal detect --edge-candidates; default 3)")
       ->check(CLI::Range(1, 8));
+  cmd->add_option("--inside-reach-px", a->inside_reach_px,
+                  "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; sgcal detect "
+                  "--inside-reach-px; default 0: 4 px; 2 for images with reflections, docs/vision.md)")
+      ->check(CLI::Range(0.0, 4.0));
   cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "
                 "detect --width-rescue; on by default, --no-width-rescue: off)");

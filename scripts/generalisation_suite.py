@@ -99,6 +99,8 @@ def main():
                     help="sgcal run --reflections: the environment as a path tracer sees it (docs/render.md)")
     ap.add_argument("--edge-candidates", type=int, default=None,
                     help="sgcal run --edge-candidates N (default: sgcal's own; docs/vision.md)")
+    ap.add_argument("--inside-reach-px", type=float, default=None,
+                    help="sgcal run --inside-reach-px X (the step fit's reach into the leg; docs/vision.md)")
     a = ap.parse_args()
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"suite: --out {a.out}: not empty; give a new folder")
@@ -119,7 +121,8 @@ def main():
                                "--perturbation-mm", f"{perturbation_mm:.6g}", "--methods", a.methods]
                               + (["--no-width-rescue"] if a.no_width_rescue else [])
                               + (["--reflections"] if a.reflections else [])
-                              + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates is not None else []),
+                              + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates is not None else [])
+                              + (["--inside-reach-px", f"{a.inside_reach_px:g}"] if a.inside_reach_px is not None else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:

@@ -159,6 +159,15 @@ if(SGCAL_BUILD_RENDER)
   # sgcal's shading against committed Cycles frames (tests/data/cycles-small): --reflections is closer.
   add_test(NAME render.profiles_vs_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/profiles_vs_cycles_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/profiles_vs_cycles)
+  # The step fit's reach into the leg on the committed Cycles frames: --inside-reach-px 2 is closer to the truth.
+  add_test(NAME cli.detect_inside_reach_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_inside_reach_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/detect_inside_reach)
+  add_test(NAME cli.detect_inside_reach_bad COMMAND ${CLI_TEST} 2 "--inside-reach-px: step.inside_half_width_px: expected 0 or in [1, 4]" --
+           ${SGCAL_BIN} detect --inside-reach-px 0.5 --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
+           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_inside_reach_bad.json)
+  set_tests_properties(cli.detect_inside_reach_bad PROPERTIES DEPENDS cli.render_flat)
+  add_test(NAME cli.run_inside_reach_bad COMMAND ${CLI_TEST} 2 "run: detector: step.inside_half_width_px: expected 0 or in [1, 4]" --
+           ${SGCAL_BIN} run --inside-reach-px 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
   # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
   add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)

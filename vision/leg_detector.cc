@@ -58,6 +58,9 @@ std::string DetectorOptions::Validate() const {
     return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
   if (!(step.profile_consistency_sd >= 0.0 && step.profile_consistency_sd <= 1000.0))
     return fmt::format("step.profile_consistency_sd: expected in [0, 1000], got {}", step.profile_consistency_sd);
+  if (!(step.inside_half_width_px == 0.0 || (step.inside_half_width_px >= 1.0 && step.inside_half_width_px <= step.half_width_px)))
+    return fmt::format("step.inside_half_width_px: expected 0 or in [1, {}] (step.half_width_px), got {}", step.half_width_px,
+                       step.inside_half_width_px);
   if (step.profile_consistency_rounds < 0 || step.profile_consistency_rounds > 100)
     return fmt::format("step.profile_consistency_rounds: expected in [0, 100], got {}", step.profile_consistency_rounds);
   if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
@@ -355,10 +358,10 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     const auto& clearance = leg.clearance[i];
     const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
     const Vec2 inside = inside_of(leg, i);
-    const int inside_side = !o.step_curvature ? 0
-                            : initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
+    const int leg_side = initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
     return RefineLineByStepFit(ideal_grey(), initial, from, to, o.step,
-                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable, inside_side);
+                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
+                               o.step_curvature ? leg_side : 0, leg_side);
   };
   // What the profiles' model does not explain (their residual beyond the image noise), as an offset:
   // misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.

@@ -83,7 +83,12 @@ struct DetectorOptions {
   // default run is byte-identical. Alone (before the other lines existed) it made the small run's mean dX
   // 0.180 -> 0.215 mm, which kept it off until then (docs/vision.md).
   bool width_rescue = true;
-  StepFitOptions step;  // kModelStep
+  // kModelStep. step.inside_half_width_px (`sgcal detect|run --inside-reach-px`, 0 by default: 4 px, as on the
+  // background side): the profiles stop this far into the leg. Near a polished leg's silhouette the Fresnel-weighted
+  // reflection of what lies beyond it darkens the last 2-3 px steeply, in path-traced and real images, and one
+  // linear ramp over 4 px draws the edge inwards there. Off by default: on sgcal's default images the shorter reach
+  // costs precision (the default run's ml dX doubles), while on images with reflections it helps (docs/vision.md).
+  StepFitOptions step;
   // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
   // silhouette a cylinder's normal turns as sqrt(distance), so does any shading. Off by default: on six
   // small runs' images it lowers the median outline error (0.0123-0.0147 vs 0.0133-0.0161 px) but adds an

@@ -452,8 +452,9 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
 
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& o,
-                                           const std::function<bool(const Vec2&)>& usable, int inside) {
+                                           const std::function<bool(const Vec2&)>& usable, int inside, int leg_side) {
   SGCAL_CHECK(inside >= -1 && inside <= 1, "step fit: inside must be -1, 0 or +1");
+  SGCAL_CHECK(leg_side >= -1 && leg_side <= 1, "step fit: leg_side must be -1, 0 or +1");
   const Vec2 n0(l0.x(), l0.y());
   const Vec2 t0(-n0.y(), n0.x());
   // Reference point: the middle of the stretch, on the initial line.
@@ -462,7 +463,12 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   const double half = 0.5 * t0.dot(to - from);
   const double span = std::abs(half);
   std::vector<double> offsets;
-  for (double d = -o.half_width_px; d <= o.half_width_px + 1e-9; d += o.sample_step_px) offsets.push_back(d);
+  // The sampled window [-lo, hi] along n0: shorter on the leg's side with inside_half_width_px.
+  const double reach_in = o.inside_half_width_px > 0.0 && leg_side != 0
+                              ? std::min(o.inside_half_width_px, o.half_width_px) : o.half_width_px;
+  const double lo = leg_side < 0 ? reach_in : o.half_width_px, hi = leg_side > 0 ? reach_in : o.half_width_px;
+  for (double d = -lo; d <= hi + 1e-9; d += o.sample_step_px) offsets.push_back(d);
+  const auto outside_window = [&](double delta) { return !(delta >= -lo && delta <= hi); };
   double line[2] = {0.0, 0.0};
   double blur[1] = {o.initial_blur_px};
   std::vector<std::array<double, 4>> profiles;
@@ -516,12 +522,12 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     if (out == 0 || kept_costs.size() < 10 || 2 * kept_costs.size() < samples.size()) break;
     double kept_line[2] = {line[0], line[1]}, kept_blur[1] = {blur[0]};
     const double kept_cost = SolveJoint(kept_costs, N, o.huber_scale, span, kept_line, kept_blur, &kept_profiles);
-    if (!std::isfinite(kept_cost) || !std::isfinite(kept_line[0]) || std::abs(kept_line[0]) > o.half_width_px) break;
+    if (!std::isfinite(kept_cost) || !std::isfinite(kept_line[0]) || outside_window(kept_line[0])) break;
     cost = kept_cost, line[0] = kept_line[0], line[1] = kept_line[1], blur[0] = kept_blur[0];
     costs.swap(kept_costs), profiles.swap(kept_profiles), taus.swap(kept_taus), edges.swap(kept_edges);
     rejected += static_cast<int>(out);
   }
-  if (!std::isfinite(cost) || !std::isfinite(line[0]) || std::abs(line[0]) > o.half_width_px) return std::nullopt;
+  if (!std::isfinite(cost) || !std::isfinite(line[0]) || outside_window(line[0])) return std::nullopt;
   StepFit fit;
   // Back to (a, b, c): rotate the normal by phi, through p0 + delta n0.
   const double c = std::cos(line[1]), s = std::sin(line[1]);

@@ -17,6 +17,13 @@
 // by sqrt(2 d / r) over the distance d from the outline (r its apparent radius),
 // so to first order any shading, Fresnel and rim reflection included, goes
 // as sqrt(d) there, not as d. The background side keeps the linear ramp.
+// Reach into the leg: with `leg_side` (the side of the initial line where the
+// leg is) and `inside_half_width_px` > 0, the offsets span [-half_width,
+// inside_half_width] (or the mirror) instead: the profiles stop short inside the
+// leg. Near a polished metal leg's silhouette the Fresnel-weighted reflection of
+// what lies just beyond it (in path-traced and real images) bends the inside's
+// shading over the last 2-3 px, where one linear ramp over 4 px cannot follow
+// it and the edge is drawn inwards (docs/vision.md).
 // The robust loss is a Huber loss (scale `huber_scale`) on each profile's
 // residual norm |r_k|, Ceres's HuberLoss on a residual block: least squares
 // within a profile, a profile that the model does not explain (clutter)
@@ -52,6 +59,9 @@ namespace sgcal {
 
 struct StepFitOptions {
   double half_width_px = 4.0;
+  // The profiles' reach on the leg's side, with RefineLineByStepFit's leg_side (px, in [1, half_width_px]);
+  // 0: half_width_px, as on the other side.
+  double inside_half_width_px = 0.0;
   double sample_step_px = 0.5;
   double profile_spacing_px = 2.0;  // 1 px: 3x slower, no more accurate on the default run
   double huber_scale = 4.0;   // grey levels
@@ -96,9 +106,12 @@ class ProfileCost : public ceres::CostFunction {
 
 // `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;
 // with `usable`, only the profiles whose centre (on the initial line) it accepts; `inside` (+1, -1) the side
-// of the initial line (along its normal (a, b)) where the cylinder is, 0 when unknown.
+// of the initial line (along its normal (a, b)) where the cylinder is, for the square-root ramp, 0 when unknown
+// or not wanted; `leg_side` the same side, for options.inside_half_width_px (0: the profiles symmetric).
+// Nothing when fewer than 10 profiles are usable or the edge leaves the sampled window.
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& options = {},
-                                           const std::function<bool(const Vec2&)>& usable = {}, int inside = 0);
+                                           const std::function<bool(const Vec2&)>& usable = {}, int inside = 0,
+                                           int leg_side = 0);
 
 }  // namespace sgcal

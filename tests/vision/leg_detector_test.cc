@@ -133,5 +133,18 @@ TEST(LegDetectorTest, EdgeCandidatesOutOfRangeAreRefused) {
   EXPECT_EQ(o.Validate(), "");
 }
 
+// The step fit's reach into the leg: 0 (the default, half_width_px) or within [1, half_width_px].
+TEST(LegDetectorTest, InsideReachOutOfRangeIsRefused) {
+  DetectorOptions o;
+  for (const double bad : {0.5, -1.0, 4.5}) {
+    o.step.inside_half_width_px = bad;
+    EXPECT_NE(o.Validate().find("step.inside_half_width_px: expected 0 or in [1, 4]"), std::string::npos) << bad;
+  }
+  for (const double good : {0.0, 1.0, 2.0, 4.0}) {
+    o.step.inside_half_width_px = good;
+    EXPECT_EQ(o.Validate(), "") << good;
+  }
+}
+
 }  // namespace
 }  // namespace sgcal

@@ -356,5 +356,74 @@ TEST(StepFitTest, CylinderEdgeIsFoundWithTheSquareRootRamp) {
   }
 }
 
+// A polished leg's outline as path-traced images show it (docs/vision.md): at
+// its silhouette the leg mirrors, at grazing incidence and Fresnel-weighted,
+// about what lies beyond it, so just inside the edge it is nearly as bright as
+// the background (120 against 150 at the edge), and it darkens to its own
+// level (40) over the next 2-3 px (exponentially, 1.2 px). Blurred (sigma
+// 0.6 px), sampled at pixel centres, no noise. One linear ramp over 4 px
+// inside cannot follow that and draws the edge inwards (measured 0.420 px);
+// with the profiles stopping 2 px inside (inside_half_width_px) the bias is
+// a third smaller (measured 0.274 px; asserted below 0.75x). On the model's
+// own shape (a blurred step with linear ramps) both stay on the line (measured
+// at most 0.0022 px).
+TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
+  const double sigma = 0.6;
+  for (const bool grazing : {true, false}) {
+    auto sharp = [grazing](double y) {  // y > 0 inside the leg
+      if (y <= 0.0) return 150.0 - 2.0 * y;
+      return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
+    };
+    auto blurred = [&](double y) {  // Gaussian convolution by quadrature
+      double sum = 0.0, wsum = 0.0;
+      for (double t = -5.0 * sigma; t <= 5.0 * sigma; t += 0.002) {
+        const double w = std::exp(-0.5 * t * t / (sigma * sigma));
+        sum += w * sharp(y - t);
+        wsum += w;
+      }
+      return sum / wsum;
+    };
+    std::vector<double> table;  // the blurred profile every 0.01 px over [-20, 20]
+    for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.01) table.push_back(blurred(y));
+    for (const double angle : {0.35, -1.2}) {
+      const Vec2 c(100.3, 80.6);
+      const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
+      cv::Mat img(160, 200, CV_32F);
+      for (int v = 0; v < img.rows; ++v)
+        for (int u = 0; u < img.cols; ++u) {
+          const double y = std::clamp(truth.x() * u + truth.y() * v + truth.z(), -19.99, 19.99);
+          const double f = (y + 20.0) / 0.01;
+          const auto i = static_cast<size_t>(f);
+          img.at<float>(v, u) = static_cast<float>(table[i] + (f - static_cast<double>(i)) * (table[i + 1] - table[i]));
+        }
+      const Vec2 t(-truth.y(), truth.x());
+      const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() - 0.3);
+      auto offset = [&](const std::optional<StepFit>& fit) {
+        EXPECT_TRUE(fit.has_value());
+        if (!fit) return 1e9;
+        double worst = 0.0;
+        for (const double s : {-40.0, 0.0, 40.0}) {
+          const Vec2 n(fit->line.x(), fit->line.y());
+          const Vec2 q = c + s * t - (n.dot(c + s * t) + fit->line.z()) * n;
+          worst = std::max(worst, std::abs(truth.x() * q.x() + truth.y() * q.y() + truth.z()));
+        }
+        return worst;
+      };
+      StepFitOptions short_reach;
+      short_reach.inside_half_width_px = 2.0;
+      const double full = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, 0, +1));
+      const double reach2 = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, short_reach, {}, 0, +1));
+      std::printf("%s, angle %.2f: reach 4 px %.4f px, reach 2 px %.4f px from the silhouette\n",
+                  grazing ? "grazing reflection" : "linear ramps", angle, full, reach2);
+      if (grazing) {
+        EXPECT_LT(reach2, 0.75 * full);
+      } else {
+        EXPECT_LT(full, 0.005);
+        EXPECT_LT(reach2, 0.005);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sgcal
