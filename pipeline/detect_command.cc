@@ -115,7 +115,10 @@ void AddDetectCommand(CLI::App& app) {
                 "turns as sqrt(distance) near its silhouette) instead of the linear one (docs/vision.md; off by "
                 "default)");
   cmd->add_option("--inside-reach-px", a->inside_reach_px,
-                  "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; default 0: 4 px, as outside). Near a polished leg's silhouette path-traced and real images darken over the last 2-3 px, which one linear ramp over 4 px cannot follow: 2 halves the bias on Blender Cycles' images and on sgcal render --reflections', but doubles method ml's dX on sgcal's default images (docs/vision.md)")
+                  "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; default 0: "
+                  "4 px, as outside). Near a polished leg's silhouette path-traced and real images darken over the "
+                  "last 2-3 px, which one linear ramp over 4 px cannot follow: 3 lowers method ml's dX on 11 of 12 "
+                  "image sets with reflections, but costs precision on sgcal's default images (docs/vision.md)")
       ->check(CLI::Range(0.0, 4.0));
   cmd->add_option("--edge-candidates", a->edge_candidates,
                   "Lines each outline's band may offer when a leg's first pair of lines is not as wide as predicted: "

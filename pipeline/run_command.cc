@@ -149,7 +149,7 @@ void AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(1, 8));
   cmd->add_option("--inside-reach-px", a->inside_reach_px,
                   "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; sgcal detect "
-                  "--inside-reach-px; default 0: 4 px; 2 for images with reflections, docs/vision.md)")
+                  "--inside-reach-px; default 0: 4 px; 3 for images with reflections, docs/vision.md)")
       ->check(CLI::Range(0.0, 4.0));
   cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "

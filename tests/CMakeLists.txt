@@ -159,7 +159,7 @@ if(SGCAL_BUILD_RENDER)
   # sgcal's shading against committed Cycles frames (tests/data/cycles-small): --reflections is closer.
   add_test(NAME render.profiles_vs_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/profiles_vs_cycles_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/profiles_vs_cycles)
-  # The step fit's reach into the leg on the committed Cycles frames: --inside-reach-px 2 is closer to the truth.
+  # The step fit's reach into the leg on the committed Cycles frames: --inside-reach-px 2 and 3 are closer to the truth.
   add_test(NAME cli.detect_inside_reach_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_inside_reach_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/detect_inside_reach)
   add_test(NAME cli.detect_inside_reach_bad COMMAND ${CLI_TEST} 2 "--inside-reach-px: step.inside_half_width_px: expected 0 or in [1, 4]" --

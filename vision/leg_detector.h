@@ -87,7 +87,8 @@ struct DetectorOptions {
   // background side): the profiles stop this far into the leg. Near a polished leg's silhouette the Fresnel-weighted
   // reflection of what lies beyond it darkens the last 2-3 px steeply, in path-traced and real images, and one
   // linear ramp over 4 px draws the edge inwards there. Off by default: on sgcal's default images the shorter reach
-  // costs precision (the default run's ml dX doubles), while on images with reflections it helps (docs/vision.md).
+  // costs precision (the default run's ml dX 0.045 -> 0.051 mm at 3 px, 0.10 mm at 2), while on images with
+  // reflections it helps (3 px: ml's dX lower on 11 of 12 such image sets; docs/vision.md).
   StepFitOptions step;
   // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
   // silhouette a cylinder's normal turns as sqrt(distance), so does any shading. Off by default: on six
