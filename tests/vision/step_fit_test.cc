@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -295,6 +296,47 @@ TEST(StepFitTest, SquareRootRampValuesAndDerivatives) {
   }
 }
 
+// A 200x160 image of the straight edge `truth` (normal into the leg: the leg where l(x) > 0) whose profile
+// across it is `sharp` (of the signed distance y, px) blurred by a Gaussian of `sigma` px, sampled at pixel
+// centres without noise: the blurred profile is tabulated every 0.01 px over [-20, 20] by quadrature.
+cv::Mat EdgeImage(const std::function<double(double)>& sharp, double sigma, const Eigen::Vector3d& truth) {
+  auto blurred = [&](double y) {
+    double sum = 0.0, wsum = 0.0;
+    for (double t = -5.0 * sigma; t <= 5.0 * sigma; t += 0.002) {
+      const double w = std::exp(-0.5 * t * t / (sigma * sigma));
+      sum += w * sharp(y - t);
+      wsum += w;
+    }
+    return sum / wsum;
+  };
+  std::vector<double> table;
+  for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.01) table.push_back(blurred(y));
+  cv::Mat img(160, 200, CV_32F);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const double y = std::clamp(truth.x() * u + truth.y() * v + truth.z(), -19.99, 19.99);
+      const double f = (y + 20.0) / 0.01;
+      const auto i = static_cast<size_t>(f);
+      img.at<float>(v, u) = static_cast<float>(table[i] + (f - static_cast<double>(i)) * (table[i + 1] - table[i]));
+    }
+  return img;
+}
+
+// The largest distance from the line `truth` of the fitted line's points 40 px either side of c and at c
+// (1e9 when there is no fit: a failure).
+double WorstOffsetPx(const std::optional<StepFit>& fit, const Eigen::Vector3d& truth, const Vec2& c) {
+  EXPECT_TRUE(fit.has_value());
+  if (!fit) return 1e9;
+  const Vec2 t(-truth.y(), truth.x());
+  double worst = 0.0;
+  for (const double s : {-40.0, 0.0, 40.0}) {
+    const Vec2 n(fit->line.x(), fit->line.y());
+    const Vec2 q = c + s * t - (n.dot(c + s * t) + fit->line.z()) * n;
+    worst = std::max(worst, std::abs(truth.x() * q.x() + truth.y() * q.y() + truth.z()));
+  }
+  return worst;
+}
+
 // The edge of a cylinder's image: inside, a shading that depends on the
 // normal, I = 40 + 90 mu - 30 mu^2 with mu = n.v = sqrt(2 y / r - (y / r)^2)
 // (y px from the silhouette, r = 12 px), on a flat background of 120 (the
@@ -312,44 +354,15 @@ TEST(StepFitTest, CylinderEdgeIsFoundWithTheSquareRootRamp) {
     const double mu = std::sqrt(2.0 * y / r - (y / r) * (y / r));
     return 40.0 + 90.0 * mu - 30.0 * mu * mu;
   };
-  auto blurred = [&](double y) {  // Gaussian convolution by quadrature
-    double sum = 0.0, wsum = 0.0;
-    for (double t = -5.0 * sigma; t <= 5.0 * sigma; t += 0.002) {
-      const double w = std::exp(-0.5 * t * t / (sigma * sigma));
-      sum += w * sharp(y - t);
-      wsum += w;
-    }
-    return sum / wsum;
-  };
-  std::vector<double> table;  // the blurred profile every 0.01 px over [-20, 20]
-  for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.01) table.push_back(blurred(y));
   for (const double angle : {0.2, -0.45}) {
     const Vec2 c(100.3, 80.6);
     // Line normal n along +y into the leg: the leg at l(x) > 0.
     const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
-    cv::Mat img(160, 200, CV_32F);
-    for (int v = 0; v < img.rows; ++v)
-      for (int u = 0; u < img.cols; ++u) {
-        const double y = std::clamp(truth.x() * u + truth.y() * v + truth.z(), -19.99, 19.99);
-        const double f = (y + 20.0) / 0.01;
-        const auto i = static_cast<size_t>(f);
-        img.at<float>(v, u) = static_cast<float>(table[i] + (f - static_cast<double>(i)) * (table[i + 1] - table[i]));
-      }
+    const cv::Mat img = EdgeImage(sharp, sigma, truth);
     const Vec2 t(-truth.y(), truth.x());
     const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() + 0.4);
-    auto offset = [&](const std::optional<StepFit>& fit) {
-      EXPECT_TRUE(fit.has_value());
-      if (!fit) return 1e9;
-      double worst = 0.0;
-      for (const double s : {-40.0, 0.0, 40.0}) {
-        const Vec2 n(fit->line.x(), fit->line.y());
-        const Vec2 q = c + s * t - (n.dot(c + s * t) + fit->line.z()) * n;
-        worst = std::max(worst, std::abs(truth.x() * q.x() + truth.y() * q.y() + truth.z()));
-      }
-      return worst;
-    };
-    const double with_sqrt = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, +1));
-    const double linear = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t));
+    const double with_sqrt = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, +1), truth, c);
+    const double linear = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t), truth, c);
     std::printf("angle %.2f: square-root ramp %.4f px, linear ramps %.4f px from the silhouette\n", angle, with_sqrt,
                 linear);
     EXPECT_LT(with_sqrt, 0.5 * linear);
@@ -374,45 +387,17 @@ TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
       if (y <= 0.0) return 150.0 - 2.0 * y;
       return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
     };
-    auto blurred = [&](double y) {  // Gaussian convolution by quadrature
-      double sum = 0.0, wsum = 0.0;
-      for (double t = -5.0 * sigma; t <= 5.0 * sigma; t += 0.002) {
-        const double w = std::exp(-0.5 * t * t / (sigma * sigma));
-        sum += w * sharp(y - t);
-        wsum += w;
-      }
-      return sum / wsum;
-    };
-    std::vector<double> table;  // the blurred profile every 0.01 px over [-20, 20]
-    for (double y = -20.0; y <= 20.0 + 1e-9; y += 0.01) table.push_back(blurred(y));
     for (const double angle : {0.35, -1.2}) {
       const Vec2 c(100.3, 80.6);
       const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
-      cv::Mat img(160, 200, CV_32F);
-      for (int v = 0; v < img.rows; ++v)
-        for (int u = 0; u < img.cols; ++u) {
-          const double y = std::clamp(truth.x() * u + truth.y() * v + truth.z(), -19.99, 19.99);
-          const double f = (y + 20.0) / 0.01;
-          const auto i = static_cast<size_t>(f);
-          img.at<float>(v, u) = static_cast<float>(table[i] + (f - static_cast<double>(i)) * (table[i + 1] - table[i]));
-        }
+      const cv::Mat img = EdgeImage(sharp, sigma, truth);
       const Vec2 t(-truth.y(), truth.x());
       const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() - 0.3);
-      auto offset = [&](const std::optional<StepFit>& fit) {
-        EXPECT_TRUE(fit.has_value());
-        if (!fit) return 1e9;
-        double worst = 0.0;
-        for (const double s : {-40.0, 0.0, 40.0}) {
-          const Vec2 n(fit->line.x(), fit->line.y());
-          const Vec2 q = c + s * t - (n.dot(c + s * t) + fit->line.z()) * n;
-          worst = std::max(worst, std::abs(truth.x() * q.x() + truth.y() * q.y() + truth.z()));
-        }
-        return worst;
-      };
       StepFitOptions short_reach;
       short_reach.inside_half_width_px = 2.0;
-      const double full = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, 0, +1));
-      const double reach2 = offset(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, short_reach, {}, 0, +1));
+      const double full = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, 0, +1), truth, c);
+      const double reach2 =
+          WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, short_reach, {}, 0, +1), truth, c);
       std::printf("%s, angle %.2f: reach 4 px %.4f px, reach 2 px %.4f px from the silhouette\n",
                   grazing ? "grazing reflection" : "linear ramps", angle, full, reach2);
       if (grazing) {
