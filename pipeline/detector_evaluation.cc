@@ -92,6 +92,9 @@ std::string EvaluateDetectorOptions::Validate() const {
   if (detectors.empty()) return "detectors: expected at least one, got none";
   if (shots < 2 || shots > 10000) return fmt::format("shots: expected 2..10000, got {}", shots);
   if (samples_per_pixel < 1) return fmt::format("samples_per_pixel: expected >= 1, got {}", samples_per_pixel);
+  DetectorOptions detector_rules;  // the detector's own rules for the reach into the leg
+  detector_rules.step.inside_half_width_px = inside_reach_px;
+  if (std::string e = detector_rules.Validate(); !e.empty()) return "detector: " + e;
   return "";
 }
 
@@ -162,6 +165,7 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
         for (size_t d = 0; d < options.detectors.size(); ++d) {
           DetectorOptions dopt;
           dopt.kind = options.detectors[d];
+          dopt.step.inside_half_width_px = options.inside_reach_px;
           const auto t0 = std::chrono::steady_clock::now();
           const std::vector<LegObservation> obs = DetectLegs(grey, cam.intrinsics, predicted, p.leg().radius_m, dopt);
           ms[d].push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -242,7 +246,8 @@ EvaluateDetectorSummary EvaluateDetectors(const std::string& scene_file, const E
   for (const auto& [name, t] : summary.ms_per_image) timing[name] = t;
   const nlohmann::json out = {{"format", "sgcal-detector-evaluation"}, {"version", 1}, {"scene", scene.name},
                               {"camera", cam.name}, {"shots", options.shots}, {"seed", options.seed},
-                              {"reflections", options.reflections}, {"rows", rows}, {"ms_per_image", timing},
+                              {"reflections", options.reflections}, {"inside_reach_px", options.inside_reach_px},
+                              {"rows", rows}, {"ms_per_image", timing},
                               {"failures", summary.failures}};
   const fs::path dir(out_dir);
   WriteTextFileAtomic((dir / "detector_evaluation.csv").string(), csv.str());

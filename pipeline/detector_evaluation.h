@@ -34,6 +34,7 @@ struct EvaluateDetectorOptions {
   int shots = 10;
   int samples_per_pixel = 16;
   bool reflections = false;  // RenderOptions::reflections: the environment as a path tracer sees it
+  double inside_reach_px = 0.0;  // StepFitOptions::inside_half_width_px of every detector (the model's step fit)
   std::uint64_t seed = 1;
   std::string Validate() const;
 };

@@ -20,6 +20,7 @@ struct Args {
   int shots = 10, samples = 16;
   std::uint64_t seed = 1;
   bool force = false, reflections = false;
+  double inside_reach_px = 0.0;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -47,7 +48,9 @@ void Run(const Args& a) {
   o.shots = a.shots;
   o.samples_per_pixel = a.samples;
   o.reflections = a.reflections;
+  o.inside_reach_px = a.inside_reach_px;
   o.seed = a.seed;
+  if (const std::string e = o.Validate(); !e.empty()) throw InputError("evaluate-detector: " + e);
   StagedOutputDir out(a.out, OutputOptions{"--out", "evaluate-detector", a.force, {a.scene}});
   const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, out.path().string());
   out.Commit();
@@ -76,6 +79,10 @@ void AddEvaluateDetectorCommand(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "Noise seed (default 1)");
   cmd->add_flag("--reflections", a->reflections,
                 "Render with the environment as a path tracer sees it (sgcal render --reflections; docs/render.md)");
+  cmd->add_option("--inside-reach-px", a->inside_reach_px,
+                  "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; sgcal detect "
+                  "--inside-reach-px; default 0: 4 px)")
+      ->check(CLI::Range(0.0, 4.0));
   cmd->add_option("--out", a->out, "Output folder (replaced when it is an earlier evaluate-detector output)")->required();
   cmd->add_flag("--force", a->force, "Write into an existing folder that is not an earlier evaluate-detector output");
   cmd->callback([a] { Run(*a); });

@@ -113,6 +113,11 @@ if(SGCAL_BUILD_RENDER)
   # --reflections reaches the renderer and is recorded (a few images: the figures are docs/commands/evaluate-detector.md's).
   add_test(NAME cli.evaluate_detector_reflections COMMAND /bin/sh -c "\"$0\" -q evaluate-detector --reflections --noise 1 --shots 2 --samples 1 --detectors model --out \"$1\" >/dev/null && grep -q '\"reflections\": true' \"$1/detector_evaluation.json\""
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_reflections)
+  # --inside-reach-px reaches the detectors and is recorded; a value the detector refuses fails before any output.
+  add_test(NAME cli.evaluate_detector_inside_reach COMMAND /bin/sh -c "\"$0\" -q evaluate-detector --inside-reach-px 3 --noise 1 --shots 2 --samples 1 --detectors model --out \"$1\" >/dev/null && grep -q '\"inside_reach_px\": 3.0' \"$1/detector_evaluation.json\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_inside_reach)
+  add_test(NAME cli.evaluate_detector_bad_inside_reach COMMAND /bin/sh -c "rm -rf \"$1\"; \"$0\" evaluate-detector --inside-reach-px 0.5 --out \"$1\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'step.inside_half_width_px: expected 0 or in \\[1, 4\\]' \"$1.err\" && test ! -e \"$1\""
+           ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_bad_inside_reach)
   add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
   add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
            ${SGCAL_BIN} run --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_observations/wrong_format.json
