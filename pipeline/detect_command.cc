@@ -27,6 +27,7 @@ struct DetectArgs {
   double model_error_scale = 3.0;
   double profile_consistency_sd = StepFitOptions{}.profile_consistency_sd;
   double inside_reach_px = StepFitOptions{}.inside_half_width_px;
+  double pair_width_px = DetectorOptions{}.pair_width_px;
 };
 
 void RunDetect(const DetectArgs& a) {
@@ -34,14 +35,18 @@ void RunDetect(const DetectArgs& a) {
   o.detector.kind = ParseDetectorKind(a.detector);
   o.detector.model_free = a.model_free;
   o.detector.edges.adaptive = !a.fixed_edges;
-  o.detector.step_curvature = a.step_curvature;
+  o.detector.step.square_root_ramp = a.step_curvature;
   o.detector.width_rescue = a.width_rescue;
   o.detector.edge_candidates = a.edge_candidates;
   o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
   o.detector.step.profile_consistency_sd = a.profile_consistency_sd;
   o.detector.step.inside_half_width_px = a.inside_reach_px;
-  if (const std::string e = o.detector.Validate(); !e.empty()) throw InputError("--inside-reach-px: " + e);
+  o.detector.pair_width_px = a.pair_width_px;
+  if (const std::string e = o.detector.Validate(); !e.empty())  // named by the flag that set it, where one did
+    throw InputError((e.starts_with("step.inside_half_width_px") ? "--inside-reach-px: "
+                      : e.starts_with("pair_width_px")             ? "--pair-width-px: "
+                                                                   : "detector options: ") + e);
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;
@@ -125,6 +130,14 @@ void AddDetectCommand(CLI::App& app) {
                   "the pair closest to the predicted width is measured (the outline beside a highlight or a shadow; "
                   "default 3, 1: the first fit alone; docs/vision.md)")
       ->check(CLI::Range(1, 8));
+  cmd->add_option("--pair-width-px", a->pair_width_px,
+                  "A leg whose outlines are not as far apart as predicted (after --edge-candidates, before "
+                  "--width-rescue) "
+                  "gets a retry: each band's edge points are kept only where the other outline's band has one at "
+                  "the predicted width, within this many px, and both lines are fitted again (e.g. 0.5; default 0: "
+                  "off). More legs found on every image set measured; method ml's dX lower on 9 of 11 sets with "
+                  "reflections, 1.14x higher on the default run (docs/vision.md)")
+      ->check(CLI::Range(0.0, 2.0));
   cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted, with no pair of its bands' "
                 "lines of the predicted width, gets a second try, the outline that moved farther from its prediction "

@@ -92,9 +92,9 @@ std::string EvaluateDetectorOptions::Validate() const {
   if (detectors.empty()) return "detectors: expected at least one, got none";
   if (shots < 2 || shots > 10000) return fmt::format("shots: expected 2..10000, got {}", shots);
   if (samples_per_pixel < 1) return fmt::format("samples_per_pixel: expected >= 1, got {}", samples_per_pixel);
-  DetectorOptions detector_rules;  // the detector's own rules for the reach into the leg
-  detector_rules.step.inside_half_width_px = inside_reach_px;
-  if (std::string e = detector_rules.Validate(); !e.empty()) return "detector: " + e;
+  StepFitOptions step;  // the step fit's own rules for the reach into the leg
+  step.inside_half_width_px = inside_reach_px;
+  if (std::string e = step.Validate(); !e.empty()) return "detector: step." + e;
   return "";
 }
 

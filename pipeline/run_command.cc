@@ -30,7 +30,7 @@ struct RunArgs {
   int shots = 3, samples = 1, edge_samples = 12, threads = 2, accuracy_poses = 10,
       edge_candidates = DetectorOptions{}.edge_candidates;
   double perturbation_mm = 2.0, encoder_noise_um = 3.0, joint_clearance_um = 0.0, expect_tolerance = 0.10,
-         inside_reach_px = StepFitOptions{}.inside_half_width_px;
+         inside_reach_px = StepFitOptions{}.inside_half_width_px, pair_width_px = DetectorOptions{}.pair_width_px;
   bool overlays = false, force = false, reflections = false, width_rescue = DetectorOptions{}.width_rescue, edge_samples_given = false;
 };
 
@@ -48,6 +48,7 @@ void RunRun(const RunArgs& a) {
   o.width_rescue = a.width_rescue;
   o.edge_candidates = a.edge_candidates;
   o.inside_reach_px = a.inside_reach_px;
+  o.pair_width_px = a.pair_width_px;
   o.axis_point = ParseAxisPoint(a.axis_point);
   o.shading = ParseShading(a.shading);
   o.shots = a.shots;
@@ -151,6 +152,11 @@ void AddRunCommand(CLI::App& app) {
                   "Model detector: the step fit's profiles reach only this far into the leg (px, 1 to 4; sgcal detect "
                   "--inside-reach-px; default 0: 4 px; 3 for images with reflections, docs/vision.md)")
       ->check(CLI::Range(0.0, 4.0));
+  cmd->add_option("--pair-width-px", a->pair_width_px,
+                  "A leg not as wide as predicted gets a retry from the edge points that have a "
+                  "partner on the other outline at the predicted width, within this many px (sgcal detect "
+                  "--pair-width-px; default 0: off; 0.5, docs/vision.md)")
+      ->check(CLI::Range(0.0, 2.0));
   cmd->add_flag("--width-rescue,!--no-width-rescue", a->width_rescue,
                 "Model detector: a leg whose outlines are not as far apart as predicted gets a second try (sgcal "
                 "detect --width-rescue; on by default, --no-width-rescue: off)");

@@ -89,8 +89,10 @@ std::string RunExperimentOptions::Validate() const {
   render.edge_samples = edge_samples;
   if (std::string e = render.Validate(); !e.empty()) return "render: " + e;
   if (threads < 1 || threads > 64) return fmt::format("threads: expected 1..64, got {}", threads);
-  DetectorOptions detector_rules;  // the detector's own rules for the reach into the leg
+  DetectorOptions detector_rules;  // the detector's own rules for the options a run sets
+  detector_rules.edge_candidates = edge_candidates;
   detector_rules.step.inside_half_width_px = inside_reach_px;
+  detector_rules.pair_width_px = pair_width_px;
   if (std::string e = detector_rules.Validate(); !e.empty()) return "detector: " + e;
   if (accuracy_poses < 1 || accuracy_poses > 100000)
     return fmt::format("accuracy poses: expected 1..100000, got {}", accuracy_poses);
@@ -177,6 +179,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
   det.detector.width_rescue = o.width_rescue;
   det.detector.edge_candidates = o.edge_candidates;
   det.detector.step.inside_half_width_px = o.inside_reach_px;
+  det.detector.pair_width_px = o.pair_width_px;
   det.threads = o.threads;
   if (o.overlays) det.overlay_dir = File(out_dir, "overlays");
   BackgroundDetection detection(a_priori, det, /*score_against_truth=*/true);
@@ -225,6 +228,7 @@ RunExperimentResult RunExperiment(const Scene& scene, const RunExperimentOptions
               {"width_rescue", o.width_rescue},
               {"edge_candidates", o.edge_candidates},
               {"inside_reach_px", o.inside_reach_px},
+              {"pair_width_px", o.pair_width_px},
               {"axis_point", ToString(o.axis_point)},
               {"shots", o.shots},
               {"samples_per_pixel", o.samples_per_pixel},

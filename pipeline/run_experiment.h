@@ -37,6 +37,7 @@ struct RunExperimentOptions {
   bool width_rescue = DetectorOptions{}.width_rescue;  // DetectorOptions::width_rescue
   int edge_candidates = DetectorOptions{}.edge_candidates;  // DetectorOptions::edge_candidates
   double inside_reach_px = StepFitOptions{}.inside_half_width_px;  // StepFitOptions::inside_half_width_px
+  double pair_width_px = DetectorOptions{}.pair_width_px;  // DetectorOptions::pair_width_px
   AxisPoint axis_point = AxisPoint::kLs;
   Shading shading = Shading::kPhotoreal;
   int shots = 3;

@@ -101,6 +101,8 @@ def main():
                     help="sgcal run --edge-candidates N (default: sgcal's own; docs/vision.md)")
     ap.add_argument("--inside-reach-px", type=float, default=None,
                     help="sgcal run --inside-reach-px X (the step fit's reach into the leg; docs/vision.md)")
+    ap.add_argument("--pair-width-px", type=float, default=None,
+                    help="sgcal run --pair-width-px X (the width check's retry from paired edge points; docs/vision.md)")
     a = ap.parse_args()
     if os.path.exists(a.out) and os.listdir(a.out):
         sys.exit(f"suite: --out {a.out}: not empty; give a new folder")
@@ -122,7 +124,8 @@ def main():
                               + (["--no-width-rescue"] if a.no_width_rescue else [])
                               + (["--reflections"] if a.reflections else [])
                               + (["--edge-candidates", str(a.edge_candidates)] if a.edge_candidates is not None else [])
-                              + (["--inside-reach-px", f"{a.inside_reach_px:g}"] if a.inside_reach_px is not None else []),
+                              + (["--inside-reach-px", f"{a.inside_reach_px:g}"] if a.inside_reach_px is not None else [])
+                              + (["--pair-width-px", f"{a.pair_width_px:g}"] if a.pair_width_px is not None else []),
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         wall = time.monotonic() - t0
         with open(os.path.join(a.out, f"run-{seed}.log"), "w") as f:

@@ -173,6 +173,15 @@ if(SGCAL_BUILD_RENDER)
   set_tests_properties(cli.detect_inside_reach_bad PROPERTIES DEPENDS cli.render_flat)
   add_test(NAME cli.run_inside_reach_bad COMMAND ${CLI_TEST} 2 "run: detector: step.inside_half_width_px: expected 0 or in [1, 4]" --
            ${SGCAL_BIN} run --inside-reach-px 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  # The width check's retry from paired edge points on the committed Cycles frames: more legs, as accurate.
+  add_test(NAME cli.detect_pair_width_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_pair_width_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/detect_pair_width)
+  add_test(NAME cli.detect_pair_width_bad COMMAND ${CLI_TEST} 2 "--pair-width-px: pair_width_px: expected 0 or in [0.05, 2], got 0.01" --
+           ${SGCAL_BIN} detect --pair-width-px 0.01 --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
+           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_width_bad.json)
+  set_tests_properties(cli.detect_pair_width_bad PROPERTIES DEPENDS cli.render_flat)
+  add_test(NAME cli.run_pair_width_bad COMMAND ${CLI_TEST} 2 "run: detector: pair_width_px: expected 0 or in [0.05, 2], got 0.01" --
+           ${SGCAL_BIN} run --pair-width-px 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/run_pair_bad)
   # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
   add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)

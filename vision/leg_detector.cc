@@ -54,15 +54,11 @@ std::string DetectorOptions::Validate() const {
   if (!(max_angle_deg > 0.0 && max_angle_deg < 90.0)) return fmt::format("max_angle_deg: expected in (0, 90), got {}", max_angle_deg);
   if (min_points < 3) return fmt::format("min_points: expected >= 3, got {}", min_points);
   if (edge_candidates < 1 || edge_candidates > 8) return fmt::format("edge_candidates: expected in [1, 8], got {}", edge_candidates);
+  if (!(pair_width_px == 0.0 || (pair_width_px >= 0.05 && pair_width_px <= 2.0)))
+    return fmt::format("pair_width_px: expected 0 or in [0.05, 2], got {}", pair_width_px);
   if (!(model_error_scale >= 0.0 && model_error_scale <= 1000.0))
     return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
-  if (!(step.profile_consistency_sd >= 0.0 && step.profile_consistency_sd <= 1000.0))
-    return fmt::format("step.profile_consistency_sd: expected in [0, 1000], got {}", step.profile_consistency_sd);
-  if (!(step.inside_half_width_px == 0.0 || (step.inside_half_width_px >= 1.0 && step.inside_half_width_px <= step.half_width_px)))
-    return fmt::format("step.inside_half_width_px: expected 0 or in [1, {}] (step.half_width_px), got {}", step.half_width_px,
-                       step.inside_half_width_px);
-  if (step.profile_consistency_rounds < 0 || step.profile_consistency_rounds > 100)
-    return fmt::format("step.profile_consistency_rounds: expected in [0, 100], got {}", step.profile_consistency_rounds);
+  if (const std::string s = step.Validate(); !s.empty()) return "step." + s;
   if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
   if (!(min_clear_fraction >= 0.0 && min_clear_fraction <= 1.0))
     return fmt::format("min_clear_fraction: expected in [0, 1], got {}", min_clear_fraction);
@@ -360,8 +356,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     const Vec2 inside = inside_of(leg, i);
     const int leg_side = initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
     return RefineLineByStepFit(ideal_grey(), initial, from, to, o.step,
-                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable,
-                               o.step_curvature ? leg_side : 0, leg_side);
+                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable, leg_side);
   };
   // What the profiles' model does not explain (their residual beyond the image noise), as an offset:
   // misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
@@ -561,6 +556,57 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
               obs.edge_points[i] = std::move(refined_points[i][best[i]]);
               obs.h_camera[i] = (Kt * obs.lines[i].line).normalized();
             }
+          consistent = true;
+        }
+      }
+      if (!consistent && o.pair_width_px > 0.0 && !o.model_free) {
+        // The band points paired across the leg (DetectorOptions::pair_width_px): each point's place along the
+        // leg (from end0 towards end1) and across it (signed distance from outline 0's prediction), and a point
+        // kept when the other band has one within 1 px along, on outline 1's side of it, at the predicted width
+        // within pair_width_px.
+        const Vec2 axis = (end1 - end0) / len;
+        const Vec2 n0(leg.lines_px[0].x(), leg.lines_px[0].y());
+        const Vec2 mid1 = 0.5 * (leg.segments_px[1][0] + leg.segments_px[1][1]);
+        const double side = n0.dot(mid1) + leg.lines_px[0].z() >= 0.0 ? 1.0 : -1.0;  // where outline 1 lies
+        std::array<std::vector<Vec2>, 2> place;  // (along, across) of each band point
+        for (size_t i = 0; i < 2; ++i)
+          for (const Vec2& p : obs.edge_points[i]) place[i].emplace_back(axis.dot(p - end0), n0.dot(p) + leg.lines_px[0].z());
+        std::vector<size_t> by_along(place[1].size());  // outline 1's points sorted along the leg
+        for (size_t q = 0; q < by_along.size(); ++q) by_along[q] = q;
+        std::sort(by_along.begin(), by_along.end(), [&](size_t a, size_t b) { return place[1][a].x() < place[1][b].x(); });
+        std::array<std::vector<char>, 2> paired{std::vector<char>(place[0].size(), 0), std::vector<char>(place[1].size(), 0)};
+        for (size_t q = 0; q < place[0].size(); ++q) {
+          const Vec2& p0 = place[0][q];
+          const double predicted = width(leg.lines_px[0], leg.lines_px[1], end0 + std::clamp(p0.x(), 0.0, len) * axis);
+          auto it = std::lower_bound(by_along.begin(), by_along.end(), p0.x() - 1.0,
+                                     [&](size_t m, double along) { return place[1][m].x() < along; });
+          for (; it != by_along.end() && place[1][*it].x() <= p0.x() + 1.0; ++it)
+            if (std::abs(side * (place[1][*it].y() - p0.y()) - predicted) <= o.pair_width_px) paired[0][q] = paired[1][*it] = 1;
+        }
+        std::array<LineFit, 2> lines;
+        std::array<std::vector<Vec2>, 2> kept;
+        bool fitted = true;
+        for (size_t i = 0; i < 2 && fitted; ++i) {
+          for (size_t q = 0; q < place[i].size(); ++q)
+            if (paired[i][q]) kept[i].push_back(obs.edge_points[i][q]);
+          const auto fit = static_cast<int>(kept[i].size()) >= o.min_points ? FitLine(kept[i], line_fit_options(leg, i))
+                                                                             : std::nullopt;
+          fitted = fit && fit->points >= o.min_points;
+          if (!fitted) break;
+          lines[i] = *fit;
+          if (refine)
+            if (const auto step = refine_line(leg, i, lines[i].line)) {
+              lines[i].line = step->line;
+              add_model_error(*step, &lines[i]);
+            }
+          orient(leg, i, &lines[i]);
+        }
+        if (fitted && width_consistent(lines[0].line, lines[1].line)) {
+          for (size_t i = 0; i < 2; ++i) {
+            obs.lines[i] = lines[i];
+            obs.edge_points[i] = std::move(kept[i]);
+            obs.h_camera[i] = (Kt * obs.lines[i].line).normalized();
+          }
           consistent = true;
         }
       }

@@ -83,6 +83,17 @@ struct DetectorOptions {
   // default run is byte-identical. Alone (before the other lines existed) it made the small run's mean dX
   // 0.180 -> 0.215 mm, which kept it off until then (docs/vision.md).
   bool width_rescue = true;
+  // With a model, a leg whose width is inconsistent after the bands' other lines (edge_candidates), before
+  // width_rescue: the bands' edge points are paired across the leg, and each kept only where the other outline's
+  // band has one within 1 px along the leg at the predicted width (within pair_width_px across). Both outlines
+  // are then fitted again to their paired points (and refined by kModelStep's step fit), and the pair is checked as
+  // the first. On a metal leg
+  // with reflections one line of the first pair runs from the outline onto an edge of the mirrored floor inside
+  // the leg, 1-3 px too narrow at one end; those points have no partner at the leg's width. 0 (the default):
+  // off. `sgcal detect|run --pair-width-px 0.5`: more legs on every image set measured (the default run
+  // 515 -> 525 of 525; Cycles 70 -> 82 of 94) and ml's dX lower on 9 of 11 sets with reflections, but 1.14x
+  // higher on the default run (0.045 -> 0.051 mm): the legs it adds are 0.1-0.16 px off there (docs/vision.md).
+  double pair_width_px = 0.0;
   // kModelStep. step.inside_half_width_px (`sgcal detect|run --inside-reach-px`, 0 by default: 4 px, as on the
   // background side): the profiles stop this far into the leg. Near a polished leg's silhouette the Fresnel-weighted
   // reflection of what lies beyond it darkens the last 2-3 px steeply, in path-traced and real images, and one
@@ -90,12 +101,6 @@ struct DetectorOptions {
   // costs precision (the default run's ml dX 0.045 -> 0.051 mm at 3 px, 0.10 mm at 2), while on images with
   // reflections it helps (3 px: ml's dX lower on 11 of 12 such image sets; docs/vision.md).
   StepFitOptions step;
-  // kModelStep: the square-root ramp on the leg's side of each outline (vision/step_fit.h): near its
-  // silhouette a cylinder's normal turns as sqrt(distance), so does any shading. Off by default: on six
-  // small runs' images it lowers the median outline error (0.0123-0.0147 vs 0.0133-0.0161 px) but adds an
-  // outward bias of +0.006..+0.012 px and leaves ml's dX where it was (mean 0.205 vs 0.198 mm); on Cycles
-  // images it helps a little (bias -0.114 vs -0.139 px; docs/vision.md).
-  bool step_curvature = false;
   // kModelStep: the outline offset's standard deviation also holds the error the step model cannot see,
   // model_error_scale x (the profiles' residual RMS beyond the image noise) / (the fitted edge's slope),
   // added in quadrature to the edge points' scatter. 0: the scatter alone.

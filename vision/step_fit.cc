@@ -6,6 +6,7 @@
 #include <memory>
 
 #include <Eigen/Dense>
+#include <fmt/format.h>
 
 #include "scenes/errors.h"
 
@@ -450,11 +451,33 @@ bool ProfileCost::Evaluate(double const* const* parameters, double* residuals, d
   return true;
 }
 
+std::string StepFitOptions::Validate() const {
+  if (!(half_width_px > 0.0 && half_width_px <= 100.0)) return fmt::format("half_width_px: expected in (0, 100], got {}", half_width_px);
+  if (!(inside_half_width_px == 0.0 || (inside_half_width_px >= 1.0 && inside_half_width_px <= half_width_px)))
+    return fmt::format("inside_half_width_px: expected 0 or in [1, {}] (half_width_px), got {}", half_width_px,
+                       inside_half_width_px);
+  // Bounded below so that a profile holds at most a few hundred samples and a line a few thousand profiles per px.
+  if (!(sample_step_px >= 0.01 && sample_step_px <= half_width_px))
+    return fmt::format("sample_step_px: expected in [0.01, {}] (half_width_px), got {}", half_width_px, sample_step_px);
+  if (!(profile_spacing_px >= 0.1 && profile_spacing_px <= 1000.0))
+    return fmt::format("profile_spacing_px: expected in [0.1, 1000], got {}", profile_spacing_px);
+  if (!(huber_scale > 0.0)) return fmt::format("huber_scale: expected > 0, got {}", huber_scale);
+  if (!(initial_blur_px > 0.0 && std::isfinite(initial_blur_px)))
+    return fmt::format("initial_blur_px: expected finite and > 0, got {}", initial_blur_px);
+  if (!(profile_consistency_sd >= 0.0 && profile_consistency_sd <= 1000.0))
+    return fmt::format("profile_consistency_sd: expected in [0, 1000], got {}", profile_consistency_sd);
+  if (profile_consistency_rounds < 0 || profile_consistency_rounds > 100)
+    return fmt::format("profile_consistency_rounds: expected in [0, 100], got {}", profile_consistency_rounds);
+  return "";
+}
+
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& o,
-                                           const std::function<bool(const Vec2&)>& usable, int inside, int leg_side) {
-  SGCAL_CHECK(inside >= -1 && inside <= 1, "step fit: inside must be -1, 0 or +1");
+                                           const std::function<bool(const Vec2&)>& usable, int leg_side) {
   SGCAL_CHECK(leg_side >= -1 && leg_side <= 1, "step fit: leg_side must be -1, 0 or +1");
+  const std::string invalid = o.Validate();
+  SGCAL_CHECK(invalid.empty(), "step fit options: " + invalid);
+  const int inside = o.square_root_ramp ? leg_side : 0;  // the side of the square-root ramp, 0: none
   const Vec2 n0(l0.x(), l0.y());
   const Vec2 t0(-n0.y(), n0.x());
   // Reference point: the middle of the stretch, on the initial line.

@@ -11,8 +11,8 @@
 // x = d_j - e_k, z = x / s, Phi and phi the standard normal CDF and density,
 //   I_kj = m_k + a_k erf(z / sqrt 2) + c+_k R(x) + c-_k R(-x)  (with R(-x) written -x (1 - Phi) + s phi),
 //   R(x) = x Phi(z) + s phi(z)   (a ramp blurred by the same Gaussian).
-// On the leg's side (`inside`, when the caller knows it) the linear ramp is
-// replaced by a blurred square-root ramp Q(x) = E[sqrt(max(x - s T, 0))],
+// On the leg's side (`leg_side`, when the caller knows it) and with
+// `square_root_ramp` the linear ramp is replaced by a blurred square-root ramp Q(x) = E[sqrt(max(x - s T, 0))],
 // T ~ N(0, 1) (tabulated): near its silhouette a cylinder's surface normal turns
 // by sqrt(2 d / r) over the distance d from the outline (r its apparent radius),
 // so to first order any shading, Fresnel and rim reflection included, goes
@@ -49,6 +49,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 
 #include <ceres/cost_function.h>
 #include <opencv2/core.hpp>
@@ -72,6 +73,15 @@ struct StepFitOptions {
   // average, but on the generalisation suite no better, and detection takes 1.5-1.9x as long; docs/vision.md).
   double profile_consistency_sd = 0.0;
   int profile_consistency_rounds = 3;
+  // On the leg's side (RefineLineByStepFit's leg_side), the blurred square-root ramp Q instead of the linear one
+  // (`sgcal detect --step-curvature`): near its silhouette a cylinder's normal turns as sqrt(distance), so does
+  // any shading. Off by default: on six small runs' images it lowers the median outline error (0.0123-0.0147
+  // vs 0.0133-0.0161 px) but adds an outward bias of +0.006..+0.012 px and leaves ml's dX where it was (mean
+  // 0.205 vs 0.198 mm); on Cycles images it helps a little (bias -0.114 vs -0.139 px; docs/vision.md).
+  bool square_root_ramp = false;
+
+  // "" when the options are usable, else what is wrong (field, expected, got).
+  std::string Validate() const;
 };
 
 struct StepFit {
@@ -105,13 +115,13 @@ class ProfileCost : public ceres::CostFunction {
 };
 
 // `image` is CV_32F grey levels; `from`/`to` bound the part of the line to use;
-// with `usable`, only the profiles whose centre (on the initial line) it accepts; `inside` (+1, -1) the side
-// of the initial line (along its normal (a, b)) where the cylinder is, for the square-root ramp, 0 when unknown
-// or not wanted; `leg_side` the same side, for options.inside_half_width_px (0: the profiles symmetric).
-// Nothing when fewer than 10 profiles are usable or the edge leaves the sampled window.
+// with `usable`, only the profiles whose centre (on the initial line) it accepts; `leg_side` (+1, -1) the side
+// of the initial line (along its normal (a, b)) where the cylinder is, for options.square_root_ramp and
+// options.inside_half_width_px, 0 when unknown (the profiles symmetric, both ramps linear).
+// Nothing when fewer than 10 profiles are usable or the edge leaves the sampled window. The options must pass
+// Validate() (checked).
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& options = {},
-                                           const std::function<bool(const Vec2&)>& usable = {}, int inside = 0,
-                                           int leg_side = 0);
+                                           const std::function<bool(const Vec2&)>& usable = {}, int leg_side = 0);
 
 }  // namespace sgcal

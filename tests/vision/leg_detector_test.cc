@@ -1,8 +1,11 @@
 // DetectLegs on synthetic images whose outlines are known exactly (no renderer): the width check's choice among
-// the lines of each outline's band (DetectorOptions::edge_candidates).
+// the lines of each outline's band (DetectorOptions::edge_candidates) and its retry from paired edge points
+// (DetectorOptions::pair_width_px).
 #include "vision/leg_detector.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
@@ -121,6 +124,71 @@ TEST(LegDetectorTest, ALegOfTheRightWidthKeepsItsFirstFit) {
   ASSERT_EQ(one[0].status, LegStatus::kOk);
   ASSERT_EQ(three[0].status, LegStatus::kOk);
   for (size_t i = 0; i < 2; ++i) EXPECT_EQ(one[0].lines[i].line, three[0].lines[i].line) << "line " << i;
+}
+
+// A mirrored edge inside the leg (DetectorOptions::pair_width_px). The leg of LegImage (79.5-99.5 px, 110 grey
+// levels on 60, noise 1) mirrors the dark floor (60) over a strip along its right outline, from row 100 down,
+// that widens from 0 to 3 px at row 220: the strip's edge runs from the outline into the leg, and below row 100
+// the right outline has no step. The right band's edge points are the outline's over rows 20-100 and the
+// strip's edge over rows 100-220; its first fit takes the strip's edge, too narrow at the bottom, and the points
+// farther than 2 px from it are too few for another line: without pairs the leg is given up. Paired across
+// the leg, a right point is kept only where the left outline has one 20 +- 0.5 px away: the outline's rows
+// 20-100 and the strip's edge down to row ~120, at most 0.5 px inside (79 of 172 points). The lines through
+// them are measured: within 0.15 px of the outlines where they are seen (the right one at rows 30-90: measured
+// 0.067 px devernay, 0.10 px model: the strip's kept points tilt it inwards), and below row 100, where only the
+// strip's edge has a step, nearer the outline than the strip's edge (measured 0.28 and 0.48 px at row 210,
+// where the strip's edge is 2.75 px inside).
+cv::Mat MirroredEdgeImage() {
+  cv::Mat grey(240, 200, CV_32F);
+  Rng rng(23, 0);
+  for (int y = 0; y < grey.rows; ++y)
+    for (int x = 0; x < grey.cols; ++x) {
+      const double strip_edge = 99.5 - 3.0 * std::max(0.0, y - 100.0) / 120.0;  // x where the strip begins
+      // The share of the pixel [x - 0.5, x + 0.5] that the leg's bright part [79.5, strip_edge] covers.
+      const double bright = y >= 20 && y < 220 ? std::clamp(std::min(x + 0.5, strip_edge) - std::max(x - 0.5, 79.5), 0.0, 1.0) : 0.0;
+      const double v = 60.0 + 50.0 * bright;
+      grey.at<float>(y, x) = static_cast<float>(v + rng.Normal());
+    }
+  return grey;
+}
+
+TEST(LegDetectorTest, PairedEdgePointsRecoverAnOutlineBesideAMirroredEdge) {
+  const cv::Mat image = MirroredEdgeImage();
+  for (const DetectorKind kind : {DetectorKind::kDevernayTls, DetectorKind::kModelStep}) {
+    DetectorOptions o;
+    o.kind = kind;
+    o.width_rescue = false;  // the pairs alone
+    const std::vector<LegObservation> first = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
+    ASSERT_EQ(first.size(), 1u);
+    EXPECT_EQ(first[0].status, LegStatus::kInconsistentWidth) << ToString(kind);
+    o.pair_width_px = 0.5;
+    const std::vector<LegObservation> obs = DetectLegs(image, Camera(), {ExactPrediction()}, 0.01, o);
+    ASSERT_EQ(obs.size(), 1u);
+    std::printf("%s with pairing: %s\n", ToString(kind), ToString(obs[0].status));
+    ASSERT_EQ(obs[0].status, LegStatus::kOk) << ToString(kind) << ": " << ToString(obs[0].reason);
+    for (size_t i = 0; i < 2; ++i) {
+      const Eigen::Vector3d& l = obs[0].lines[i].line;
+      for (const double y : {30.0, 90.0, 150.0, 210.0}) {
+        const double x_true = i == 0 ? 79.5 : 99.5;
+        const double off = l.x() * x_true + l.y() * y + l.z();
+        std::printf("  line %zu, row %.0f: %+.4f px from the outline\n", i, y, off);
+        const double strip_depth = i == 1 ? 3.0 * std::max(0.0, y - 100.0) / 120.0 : 0.0;
+        EXPECT_LT(std::abs(off), strip_depth > 0.0 ? 0.5 * strip_depth : 0.15) << ToString(kind) << ", line " << i << ", row " << y;
+      }
+    }
+  }
+}
+
+TEST(LegDetectorTest, PairWidthOutOfRangeIsRefused) {
+  DetectorOptions o;
+  for (const double bad : {0.01, -0.5, 2.5, std::nan("")}) {
+    o.pair_width_px = bad;
+    EXPECT_NE(o.Validate().find("pair_width_px: expected 0 or in [0.05, 2]"), std::string::npos) << bad;
+  }
+  for (const double good : {0.0, 0.05, 0.5, 2.0}) {
+    o.pair_width_px = good;
+    EXPECT_EQ(o.Validate(), "") << good;
+  }
 }
 
 TEST(LegDetectorTest, EdgeCandidatesOutOfRangeAreRefused) {

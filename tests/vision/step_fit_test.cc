@@ -7,8 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
@@ -361,7 +364,10 @@ TEST(StepFitTest, CylinderEdgeIsFoundWithTheSquareRootRamp) {
     const cv::Mat img = EdgeImage(sharp, sigma, truth);
     const Vec2 t(-truth.y(), truth.x());
     const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() + 0.4);
-    const double with_sqrt = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, +1), truth, c);
+    StepFitOptions square_root;
+    square_root.square_root_ramp = true;
+    const double with_sqrt =
+        WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, square_root, {}, +1), truth, c);
     const double linear = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t), truth, c);
     std::printf("angle %.2f: square-root ramp %.4f px, linear ramps %.4f px from the silhouette\n", angle, with_sqrt,
                 linear);
@@ -395,9 +401,9 @@ TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
       const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() - 0.3);
       StepFitOptions short_reach;
       short_reach.inside_half_width_px = 2.0;
-      const double full = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, 0, +1), truth, c);
+      const double full = WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, {}, {}, +1), truth, c);
       const double reach2 =
-          WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, short_reach, {}, 0, +1), truth, c);
+          WorstOffsetPx(RefineLineByStepFit(img, start, c - 50.0 * t, c + 50.0 * t, short_reach, {}, +1), truth, c);
       std::printf("%s, angle %.2f: reach 4 px %.4f px, reach 2 px %.4f px from the silhouette\n",
                   grazing ? "grazing reflection" : "linear ramps", angle, full, reach2);
       if (grazing) {
@@ -407,6 +413,42 @@ TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
         EXPECT_LT(reach2, 0.005);
       }
     }
+  }
+}
+
+// Each field out of its range is refused with its name, what was expected and what was given; the defaults and
+// the documented reaches pass.
+TEST(StepFitTest, OptionsValidateNamesTheField) {
+  EXPECT_EQ(StepFitOptions{}.Validate(), "");
+  for (const double reach : {0.0, 1.0, 2.5, 4.0}) {
+    StepFitOptions o;
+    o.inside_half_width_px = reach;
+    EXPECT_EQ(o.Validate(), "") << reach;
+  }
+  struct Case {
+    std::function<void(StepFitOptions*)> set;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](StepFitOptions* o) { o->half_width_px = 0.0; }, "half_width_px: expected in (0, 100], got 0"},
+      {[](StepFitOptions* o) { o->half_width_px = 101.0; }, "half_width_px: expected in (0, 100], got 101"},
+      {[](StepFitOptions* o) { o->inside_half_width_px = 0.5; }, "inside_half_width_px: expected 0 or in [1, 4] (half_width_px), got 0.5"},
+      {[](StepFitOptions* o) { o->inside_half_width_px = 4.5; }, "inside_half_width_px: expected 0 or in [1, 4] (half_width_px), got 4.5"},
+      {[](StepFitOptions* o) { o->inside_half_width_px = std::nan(""); }, "inside_half_width_px: expected 0 or in [1, 4]"},
+      {[](StepFitOptions* o) { o->sample_step_px = 0.0; }, "sample_step_px: expected in [0.01, 4] (half_width_px), got 0"},
+      {[](StepFitOptions* o) { o->sample_step_px = 1e-12; }, "sample_step_px: expected in [0.01, 4] (half_width_px), got 1e-12"},
+      {[](StepFitOptions* o) { o->profile_spacing_px = -1.0; }, "profile_spacing_px: expected in [0.1, 1000], got -1"},
+      {[](StepFitOptions* o) { o->profile_spacing_px = 1e-9; }, "profile_spacing_px: expected in [0.1, 1000], got 1e-09"},
+      {[](StepFitOptions* o) { o->huber_scale = 0.0; }, "huber_scale: expected > 0, got 0"},
+      {[](StepFitOptions* o) { o->initial_blur_px = 0.0; }, "initial_blur_px: expected finite and > 0, got 0"},
+      {[](StepFitOptions* o) { o->initial_blur_px = std::numeric_limits<double>::infinity(); }, "initial_blur_px: expected finite and > 0, got inf"},
+      {[](StepFitOptions* o) { o->profile_consistency_sd = -1.0; }, "profile_consistency_sd: expected in [0, 1000], got -1"},
+      {[](StepFitOptions* o) { o->profile_consistency_rounds = 101; }, "profile_consistency_rounds: expected in [0, 100], got 101"},
+  };
+  for (const Case& c : cases) {
+    StepFitOptions o;
+    c.set(&o);
+    EXPECT_TRUE(o.Validate().starts_with(c.message)) << "expected '" << c.message << "', got '" << o.Validate() << "'";
   }
 }
 
