@@ -377,6 +377,15 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     const double fit_side = f->line.x() * inside.x() + f->line.y() * inside.y() + f->line.z();
     if (pred_side * fit_side < 0.0) f->line = -f->line;
   };
+  // A robust fit made final: refined by the step fit (when on), its model error added, oriented.
+  auto refine_and_orient = [&](const PredictedLeg& leg, size_t i, LineFit* f) {
+    if (refine)
+      if (const auto step = refine_line(leg, i, f->line)) {
+        f->line = step->line;
+        add_model_error(*step, f);
+      }
+    orient(leg, i, f);
+  };
   std::vector<LegObservation> out;
   for (const PredictedLeg& predicted_leg : legs) {
     LegObservation obs;
@@ -440,13 +449,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         break;
       }
       LineFit f = *fit;
-      if (refine) {
-        if (const auto step = refine_line(leg, i, f.line)) {
-          f.line = step->line;
-          add_model_error(*step, &f);
-        }
-      }
-      orient(leg, i, &f);
+      refine_and_orient(leg, i, &f);
       obs.lines[i] = f;
       obs.edge_points[i] = std::move(points);
       obs.h_camera[i] = (Kt * f.line).normalized();
@@ -594,12 +597,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
           fitted = fit && fit->points >= o.min_points;
           if (!fitted) break;
           lines[i] = *fit;
-          if (refine)
-            if (const auto step = refine_line(leg, i, lines[i].line)) {
-              lines[i].line = step->line;
-              add_model_error(*step, &lines[i]);
-            }
-          orient(leg, i, &lines[i]);
+          refine_and_orient(leg, i, &lines[i]);
         }
         if (fitted && width_consistent(lines[0].line, lines[1].line)) {
           for (size_t i = 0; i < 2; ++i) {
