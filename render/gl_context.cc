@@ -16,6 +16,9 @@
 namespace sgcal {
 namespace {
 
+// The context current on this thread (GlContext::MakeCurrent), nullptr when none of ours.
+thread_local const GlContext* t_current = nullptr;
+
 // OSMesa's and EGL's GetProcAddress, reachable through a plain function pointer.
 void* (*g_osmesa_get_proc)(const char*) = nullptr;
 void* OsmesaGetProc(const char* name) { return g_osmesa_get_proc(name); }
@@ -52,22 +55,27 @@ class OsmesaContext final : public GlContext {
                            OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
     ctx_ = create(attribs, nullptr);
     if (!ctx_) throw RunError("render backend 'osmesa': cannot create an OpenGL 4.5 core context");
-    if (!make_current_(ctx_, dummy_, GL_UNSIGNED_BYTE, 1, 1))
-      throw RunError("render backend 'osmesa': cannot make the context current");
+    if (!Bind()) throw RunError("render backend 'osmesa': cannot make the context current");
+    Current();
     const std::string missing = gl_.Load(&OsmesaGetProc);
     if (!missing.empty()) throw RunError("render backend 'osmesa': OpenGL function " + missing + " not found");
   }
   ~OsmesaContext() override {
+    Forget();
     if (ctx_) destroy_(ctx_);
     // The library stays loaded: Mesa does not support being unloaded and reloaded.
   }
 
  private:
+  bool Bind() const override {
+    return make_current_(ctx_, dummy_, GL_UNSIGNED_BYTE, 1, 1);
+  }
+
   void* lib_ = nullptr;
   OSMesaContext ctx_ = nullptr;
   GLboolean (*make_current_)(OSMesaContext, void*, GLenum, GLsizei, GLsizei) = nullptr;
   void (*destroy_)(OSMesaContext) = nullptr;
-  unsigned char dummy_[4] = {0, 0, 0, 0};
+  mutable unsigned char dummy_[4] = {0, 0, 0, 0};  // the 1x1 buffer OSMesa needs; never drawn to
 };
 
 class EglContext final : public GlContext {
@@ -84,10 +92,10 @@ class EglContext final : public GlContext {
     auto initialize = Sym<EGLBoolean (*)(EGLDisplay, EGLint*, EGLint*)>(lib_, "eglInitialize");
     auto bind_api = Sym<EGLBoolean (*)(EGLenum)>(lib_, "eglBindAPI");
     auto create_context = Sym<EGLContext (*)(EGLDisplay, EGLConfig, EGLContext, const EGLint*)>(lib_, "eglCreateContext");
-    auto make_current = Sym<EGLBoolean (*)(EGLDisplay, EGLSurface, EGLSurface, EGLContext)>(lib_, "eglMakeCurrent");
+    make_current_ = Sym<EGLBoolean (*)(EGLDisplay, EGLSurface, EGLSurface, EGLContext)>(lib_, "eglMakeCurrent");
     destroy_context_ = Sym<EGLBoolean (*)(EGLDisplay, EGLContext)>(lib_, "eglDestroyContext");
     terminate_ = Sym<EGLBoolean (*)(EGLDisplay)>(lib_, "eglTerminate");
-    if (!get_platform_display || !initialize || !bind_api || !create_context || !make_current || !destroy_context_)
+    if (!get_platform_display || !initialize || !bind_api || !create_context || !make_current_ || !destroy_context_)
       throw RunError("render backend 'egl': libEGL lacks eglGetPlatformDisplayEXT or core entry points");
     display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
@@ -98,20 +106,23 @@ class EglContext final : public GlContext {
                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     ctx_ = create_context(display_, nullptr, EGL_NO_CONTEXT, attribs);  // EGL_KHR_no_config_context
     if (ctx_ == EGL_NO_CONTEXT) throw RunError("render backend 'egl': cannot create an OpenGL 4.5 core context");
-    if (!make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_))
-      throw RunError("render backend 'egl': cannot make the surfaceless context current");
+    if (!Bind()) throw RunError("render backend 'egl': cannot make the surfaceless context current");
+    Current();
     const std::string missing = gl_.Load(&EglGetProc);
     if (!missing.empty()) throw RunError("render backend 'egl': OpenGL function " + missing + " not found");
   }
   ~EglContext() override {
+    Forget();
     if (ctx_ != EGL_NO_CONTEXT) destroy_context_(display_, ctx_);
     if (display_ != EGL_NO_DISPLAY && terminate_) terminate_(display_);
   }
 
  private:
+  bool Bind() const override { return make_current_(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx_); }
   void* lib_ = nullptr;
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext ctx_ = EGL_NO_CONTEXT;
+  EGLBoolean (*make_current_)(EGLDisplay, EGLSurface, EGLSurface, EGLContext) = nullptr;
   EGLBoolean (*destroy_context_)(EGLDisplay, EGLContext) = nullptr;
   EGLBoolean (*terminate_)(EGLDisplay) = nullptr;
 };
@@ -131,13 +142,27 @@ std::unique_ptr<GlContext> GlContext::Create(GlBackend backend) {
   return std::make_unique<EglContext>();
 }
 
+void GlContext::Current() const { t_current = this; }
+
+void GlContext::Forget() const {
+  if (t_current == this) t_current = nullptr;
+}
+
+void GlContext::MakeCurrent() const {
+  if (t_current == this) return;
+  if (!Bind()) throw RunError(fmt::format("render backend '{}': cannot make the context current", ToString(backend_)));
+  t_current = this;
+}
+
 std::string GlContext::renderer() const {
+  MakeCurrent();
   const auto* r = reinterpret_cast<const char*>(gl_.GetString(GL_RENDERER));
   const auto* v = reinterpret_cast<const char*>(gl_.GetString(GL_VERSION));
   return fmt::format("{} ({})", r ? r : "?", v ? v : "?");
 }
 
 int GlContext::max_framebuffer_size() const {
+  MakeCurrent();
   GLint tex = 0, dims[2] = {0, 0};
   gl_.GetIntegerv(GL_MAX_TEXTURE_SIZE, &tex);
   gl_.GetIntegerv(GL_MAX_VIEWPORT_DIMS, dims);

@@ -31,11 +31,20 @@ class GlContext {
 
   const GlFunctions& gl() const { return gl_; }
   GlBackend backend() const { return backend_; }
+  // Makes this context the calling thread's current one (GL calls go to the current context, whoever
+  // owns the objects they name: with two contexts alive, the one created last is current). Nothing to do
+  // when it already is; throws RunError when the backend refuses.
+  void MakeCurrent() const;
   std::string renderer() const;      // GL_RENDERER and GL_VERSION
   int max_framebuffer_size() const;  // min(GL_MAX_TEXTURE_SIZE, GL_MAX_VIEWPORT_DIMS)
 
  protected:
   explicit GlContext(GlBackend backend) : backend_(backend) {}
+  // Concrete contexts: call Current() once their context is current (at creation), and Forget() before
+  // destroying it.
+  void Current() const;
+  void Forget() const;
+  virtual bool Bind() const = 0;  // the backend's make-current; false when it fails
   GlFunctions gl_;
   GlBackend backend_;
 };

@@ -210,18 +210,20 @@ Renderer::Renderer(const RenderOptions& options) : options_(options), gl_(std::m
   const GlFunctions& gl = context_->gl();
   const char* const mode_headers[3] = {"#version 450 core\n#define SGCAL_MODE 0\n", "#version 450 core\n#define SGCAL_MODE 1\n",
                                        "#version 450 core\n#define SGCAL_MODE 2\n"};
+  // RenderOptions::reflections as a constant of the programs (shaders.cc, Radiance), as SGCAL_ANALYTIC below.
+  const char* const reflections = options.reflections ? "#define SGCAL_REFLECTIONS 1\n" : "#define SGCAL_REFLECTIONS 0\n";
   for (int m = 0; m < 3; ++m) {
-    gl_->mesh[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], shaders::kFragmentCommon, shaders::kMeshFragment});
+    gl_->mesh[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], reflections, shaders::kFragmentCommon, shaders::kMeshFragment});
     // Each kind of pass its own cylinder program (SGCAL_ANALYTIC a constant, not a uniform): llvmpipe runs
     // both sides of a branch, so a program for both would run the exact coverage's block, masked, in the
     // point-sampled passes, and theirs in the one pass.
     gl_->cylinder[m] = Link(gl, shaders::kSceneVertex,
-                            {mode_headers[m], "#define SGCAL_ANALYTIC 0\n", shaders::kFragmentCommon, shaders::kCylinderFragment});
+                            {mode_headers[m], reflections, "#define SGCAL_ANALYTIC 0\n", shaders::kFragmentCommon, shaders::kCylinderFragment});
     if (m < 2)
-      gl_->cylinder_exact[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 1\n",
+      gl_->cylinder_exact[m] = Link(gl, shaders::kSceneVertex, {mode_headers[m], reflections, "#define SGCAL_ANALYTIC 1\n",
                                                                 shaders::kFragmentCommon, shaders::kCylinderFragment});
     if (m < 2)
-      gl_->cylinder_tiles[m] = Link(gl, shaders::kTileVertex, {mode_headers[m], "#define SGCAL_ANALYTIC 0\n",
+      gl_->cylinder_tiles[m] = Link(gl, shaders::kTileVertex, {mode_headers[m], reflections, "#define SGCAL_ANALYTIC 0\n",
                                                                shaders::kFragmentCommon, shaders::kCylinderFragment});
   }
   gl_->shadow = Link(gl, shaders::kShadowVertex, {shaders::kEmptyFragment});
@@ -300,6 +302,7 @@ struct Renderer::Frame {
 
 RenderedImage Renderer::Render(const Scene& scene, const Camera& camera, const PinholeIntrinsics& k,
                                const Iso3& T_base_effector) {
+  context_->MakeCurrent();  // another Renderer's context may be current (each Renderer has its own)
   const GlFunctions& gl = context_->gl();
   const int max_size = context_->max_framebuffer_size();
   if (k.width > max_size || k.height > max_size)
@@ -520,7 +523,6 @@ void Renderer::SetSharedUniforms(const Frame& f) {
     const Vec3 t_base_camera = f.camera.T_base_camera.translation();
     gl.Uniform3f(gl.GetUniformLocation(program, "u_t_base_camera"), static_cast<float>(t_base_camera.x()),
                  static_cast<float>(t_base_camera.y()), static_cast<float>(t_base_camera.z()));
-    gl.Uniform1i(gl.GetUniformLocation(program, "u_reflections"), options_.reflections ? 1 : 0);
     gl.Uniform1i(gl.GetUniformLocation(program, "u_num_reflectors"), static_cast<GLint>(f.reflectors.size()));
     gl.Uniform1i(gl.GetUniformLocation(program, "u_env_samples"), f.analytic ? kEnvSamplesOnePass : kEnvSamplesPerPass);
     gl.Uniform2f(gl.GetUniformLocation(program, "u_env_shift"), 0.0f, 0.0f);

@@ -48,7 +48,6 @@ uniform sampler2DShadow u_shadow[4];
 uniform vec3 u_env_radiance;
 uniform mat3 u_R_base_camera;
 uniform vec3 u_t_base_camera;      // base-frame position of the camera centre
-uniform int u_reflections;         // 1: the environment as a path tracer sees it (Radiance), 0: the sky at the normal
 uniform int u_env_samples;         // the GGX lobe's directions in this pass (reflections)
 uniform vec2 u_env_shift;          // this pass's rotation of their Hammersley set (0 in the one pass)
 uniform int u_num_reflectors;      // the floor and the plates' faces, seen in mirror directions
@@ -224,24 +223,25 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
     vec3 F = F0 + (1.0 - F0) * (f2 * f2 * f1);
     vec3 spec = D * G * F / (4.0 * nv * nl);
     vec3 kd = (1.0 - F) * (1.0 - metallic);
-    if (u_reflections != 0) {  // diffuse through Burley's lobe
-      float lh = max(dot(L, H), 0.0);
-      kd *= Burley(0.5 + 2.0 * rough * lh * lh, nl, nv);
-    }
+#if SGCAL_REFLECTIONS  // diffuse through Burley's lobe
+    float lh = max(dot(L, H), 0.0);
+    kd *= Burley(0.5 + 2.0 * rough * lh * lh, nl, nv);
+#endif
     color += (kd * albedo / PI + spec) * power * nl * Shadow(i, p_base);
   }
   // Environment: the sky's radiance 0.35 + 0.65 (0.5 + 0.5 z), z up in the base frame. Without
-  // u_reflections (the default), the sky at the normal times albedo (1 - metallic) + F0 (1 -
+  // SGCAL_REFLECTIONS (the default), the sky at the normal times albedo (1 - metallic) + F0 (1 -
   // roughness / 2), whatever the view. With it (RenderOptions::reflections), as a path tracer sees
   // it: diffuse, the sky's irradiance through Burley's lobe; specular (split sum, Karis 2013), the
   // mean radiance that the GGX lobe's mirror directions see (the nearest reflector, else the sky)
   // times the environment BRDF F0 A + B, Schlick's Fresnel integrated over the lobe (Karis 2014's
   // analytic fit of A, B in roughness and n.v). So a metal leg mirrors the floor, the plates and the
-  // low sky, and brightens towards grazing.
-  if (u_reflections == 0) {
-    color += Sky(N) * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
-    return color;
-  }
+  // low sky, and brightens towards grazing. A compile-time switch, not a uniform: llvmpipe runs both
+  // sides of a branch, so the lobe's loop would cost the default images 30-60 % of their render time.
+#if !SGCAL_REFLECTIONS
+  color += Sky(N) * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
+  return color;
+#else
   color += SkyIrradiance(N) * albedo * (1.0 - metallic) * BurleySky(rough, nv);
   // The lobe's mean incoming radiance: u_env_samples GGX-distributed half vectors about N (a Hammersley
   // set, rotated by u_env_shift from pass to pass: 8 in the one pass, 2 per supersampling pass, whose
@@ -268,6 +268,7 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
   if (lobe_w <= 0.0) { lobe = Incoming(p_camera, reflect(-V, N)); lobe_w = 1.0; }
   color += lobe / lobe_w * EnvBrdf(F0, rough, nv);
   return color;
+#endif
 }
 
 float Luminance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int material, int leg, vec3 footprint) {
