@@ -237,7 +237,7 @@ vec3 Radiance(vec3 p_camera, vec3 n_camera, vec3 p_base, vec2 tex_coord, int mat
   // times the environment BRDF F0 A + B, Schlick's Fresnel integrated over the lobe (Karis 2014's
   // analytic fit of A, B in roughness and n.v). So a metal leg mirrors the floor, the plates and the
   // low sky, and brightens towards grazing. A compile-time switch, not a uniform: llvmpipe runs both
-  // sides of a branch, so the lobe's loop would cost the default images 30-60 % of their render time.
+  // sides of a branch, so the lobe's loop ran, masked, in every default image (render 1.5x as long).
 #if !SGCAL_REFLECTIONS
   color += Sky(N) * (albedo * (1.0 - metallic) + F0 * (1.0 - 0.5 * rough));
   return color;
