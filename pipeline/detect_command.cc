@@ -10,6 +10,7 @@
 #include "io/json_file.h"
 #include "io/observations.h"
 #include "io/output_dir.h"
+#include "pipeline/cli_options.h"
 #include "pipeline/detection_truth.h"
 #include "pipeline/log.h"
 #include "scenes/errors.h"
@@ -44,9 +45,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.step.inside_half_width_px = a.inside_reach_px;
   o.detector.pair_width_px = a.pair_width_px;
   if (const std::string e = o.detector.Validate(); !e.empty())  // named by the flag that set it, where one did
-    throw InputError((e.starts_with("step.inside_half_width_px") ? "--inside-reach-px: "
-                      : e.starts_with("pair_width_px")             ? "--pair-width-px: "
-                                                                   : "detector options: ") + e);
+    throw InputError(NameDetectorFlag("detector: " + e));
   o.threads = a.threads;
   const DatasetManifest dataset = ReadDatasetManifest(a.dataset);
   const std::string scene_file = a.scene.empty() ? dataset.Path(dataset.scene) : a.scene;

@@ -9,6 +9,7 @@
 #include "pipeline/evaluate_detector_command.h"
 #include "pipeline/detector_evaluation.h"
 #include "io/output_dir.h"
+#include "pipeline/cli_options.h"
 #include "pipeline/log.h"
 #include "scenes/errors.h"
 
@@ -50,7 +51,7 @@ void Run(const Args& a) {
   o.reflections = a.reflections;
   o.inside_reach_px = a.inside_reach_px;
   o.seed = a.seed;
-  if (const std::string e = o.Validate(); !e.empty()) throw InputError("evaluate-detector: " + e);
+  if (const std::string e = o.Validate(); !e.empty()) throw InputError(NameDetectorFlag("evaluate-detector: " + e));
   StagedOutputDir out(a.out, OutputOptions{"--out", "evaluate-detector", a.force, {a.scene}});
   const EvaluateDetectorSummary s = EvaluateDetectors(a.scene, o, out.path().string());
   out.Commit();

@@ -65,7 +65,7 @@ void RunRun(const RunArgs& a) {
   o.joint_clearance_m = a.joint_clearance_um * 1e-6;
   o.overlays = a.overlays;
   o.scene_file = a.scene_file;
-  if (std::string e = o.Validate(); !e.empty()) throw InputError("run: " + e);
+  if (std::string e = o.Validate(); !e.empty()) throw InputError(NameDetectorFlag("run: " + e));
 
   StagedOutputDir out(a.out, OutputOptions{"--out", "run", a.force, {a.scene_file, a.expect}});
   LogInfo("run: scene '{}', seed {}, {} placements x {} poses x {} shots, into {}", scene.name, scene.seed,

@@ -14,10 +14,19 @@ scripts/setup.sh
 start=$(date +%s)
 presets=(ci norender)
 [ "${SGCAL_SKIP_ASAN:-0}" = 1 ] || presets+=(asan)
+# With ccache (deps/debian-packages.txt), the norender build reuses what the ci build compiled with the same
+# flags (scenes, io, vision, calib, their tests); the cache lives in build-ccache/, ignored by git like every
+# build folder.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_DIR="$PWD/build-ccache" CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 for preset in "${presets[@]}"; do
   echo "== test.sh: preset $preset: configure, build, test" >&2
-  cmake --preset "$preset" >/dev/null
+  cmake --preset "$preset" "${launcher[@]}" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
   ctest --preset "$preset" -j "$jobs"
 done
+[ ${#launcher[@]} -eq 0 ] || ccache --show-stats >&2 || true
 echo "== test.sh: all tests passed in $(( $(date +%s) - start )) s" >&2

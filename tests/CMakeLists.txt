@@ -25,7 +25,7 @@ sgcal_part_tests(vision LIBS sgcal_vision SOURCES
 sgcal_part_tests(calib LIBS sgcal_calib SOURCES calib/evaluation_test.cc calib/paper_calibration_test.cc
                  calib/bundle_adjustment_test.cc calib/pose_selection_test.cc
                  calib/consistency_test.cc calib/solution_check_test.cc)
-set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc)
+set(PIPELINE_TEST_SOURCES pipeline/baseline_test.cc pipeline/cli_options_test.cc)
 if(SGCAL_BUILD_RENDER)
   sgcal_part_tests(render LIBS sgcal_render SOURCES
     render/contrast_check_test.cc render/distortion_test.cc render/edge_band_test.cc render/reflections_test.cc render/render_shortcuts_test.cc render/render_dataset_test.cc render/render_geometry_test.cc render/sensor_model_test.cc)
@@ -42,6 +42,16 @@ add_test(NAME layers.includes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.s
 
 # Command-line behaviour: exit codes and messages (tests/cli_test.sh).
 set(SGCAL_BIN $<TARGET_FILE:sgcal>)
+# A value that CLI11's range admits and the detector refuses (DetectorOptions::Validate): `sgcal detect` and
+# `sgcal run` exit 2 before any output, naming the flag, then the field (pipeline/cli_options.h, kDetectorFlags).
+function(sgcal_refused_detector_value name flag value message)
+  add_test(NAME cli.detect_${name}_bad COMMAND ${CLI_TEST} 2 "${flag}: detector: ${message}" --
+           ${SGCAL_BIN} detect ${flag} ${value} --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
+           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_${name}_bad.json)
+  set_tests_properties(cli.detect_${name}_bad PROPERTIES DEPENDS cli.render_flat)
+  add_test(NAME cli.run_${name}_bad COMMAND ${CLI_TEST} 2 "${flag}: run: detector: ${message}" --
+           ${SGCAL_BIN} run ${flag} ${value} --out ${CMAKE_CURRENT_BINARY_DIR}/run_${name}_bad)
+endfunction()
 set(CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 add_test(NAME cli.scene_show_default COMMAND ${CLI_TEST} 0 "Pose plan: extreme_leg_lengths, 15 poses" -- ${SGCAL_BIN} scene show)
 add_test(NAME cli.scene_show_yaml_roundtrip COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_yaml_roundtrip.sh ${SGCAL_BIN})
@@ -116,7 +126,7 @@ if(SGCAL_BUILD_RENDER)
   # --inside-reach-px reaches the detectors and is recorded; a value the detector refuses fails before any output.
   add_test(NAME cli.evaluate_detector_inside_reach COMMAND /bin/sh -c "\"$0\" -q evaluate-detector --inside-reach-px 3 --noise 1 --shots 2 --samples 1 --detectors model --out \"$1\" >/dev/null && grep -q '\"inside_reach_px\": 3.0' \"$1/detector_evaluation.json\""
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_inside_reach)
-  add_test(NAME cli.evaluate_detector_bad_inside_reach COMMAND /bin/sh -c "rm -rf \"$1\"; \"$0\" evaluate-detector --inside-reach-px 0.5 --out \"$1\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q 'step.inside_half_width_px: expected 0 or in \\[1, 4\\]' \"$1.err\" && test ! -e \"$1\""
+  add_test(NAME cli.evaluate_detector_bad_inside_reach COMMAND /bin/sh -c "rm -rf \"$1\"; \"$0\" evaluate-detector --inside-reach-px 0.5 --out \"$1\" 2>\"$1.err\"; rc=$?; test $rc -eq 2 && grep -q -- '--inside-reach-px: evaluate-detector: detector: step.inside_half_width_px: expected 0 or in \\[1, 4\\]' \"$1.err\" && test ! -e \"$1\""
            ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/ev_bad_inside_reach)
   add_test(NAME cli.evaluate_detector_bad_detector COMMAND ${CLI_TEST} 2 "expected baseline, devernay or model" -- ${SGCAL_BIN} evaluate-detector --detectors canny --out ${CMAKE_CURRENT_BINARY_DIR}/ev_bad)
   add_test(NAME cli.run_bad_baseline COMMAND ${CLI_TEST} 2 "field 'format': expected \"sgcal-report\"" --
@@ -167,21 +177,11 @@ if(SGCAL_BUILD_RENDER)
   # The step fit's reach into the leg on the committed Cycles frames: --inside-reach-px 2 and 3 are closer to the truth.
   add_test(NAME cli.detect_inside_reach_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_inside_reach_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/detect_inside_reach)
-  add_test(NAME cli.detect_inside_reach_bad COMMAND ${CLI_TEST} 2 "--inside-reach-px: step.inside_half_width_px: expected 0 or in [1, 4]" --
-           ${SGCAL_BIN} detect --inside-reach-px 0.5 --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
-           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_inside_reach_bad.json)
-  set_tests_properties(cli.detect_inside_reach_bad PROPERTIES DEPENDS cli.render_flat)
-  add_test(NAME cli.run_inside_reach_bad COMMAND ${CLI_TEST} 2 "run: detector: step.inside_half_width_px: expected 0 or in [1, 4]" --
-           ${SGCAL_BIN} run --inside-reach-px 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/run_bad)
+  sgcal_refused_detector_value(inside_reach --inside-reach-px 0.5 "step.inside_half_width_px: expected 0 or in [1, 4]")
   # The width check's retry from paired edge points on the committed Cycles frames: more legs, as accurate.
   add_test(NAME cli.detect_pair_width_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_pair_width_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/detect_pair_width)
-  add_test(NAME cli.detect_pair_width_bad COMMAND ${CLI_TEST} 2 "--pair-width-px: pair_width_px: expected 0 or in [0.05, 2], got 0.01" --
-           ${SGCAL_BIN} detect --pair-width-px 0.01 --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
-           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_pair_width_bad.json)
-  set_tests_properties(cli.detect_pair_width_bad PROPERTIES DEPENDS cli.render_flat)
-  add_test(NAME cli.run_pair_width_bad COMMAND ${CLI_TEST} 2 "run: detector: pair_width_px: expected 0 or in [0.05, 2], got 0.01" --
-           ${SGCAL_BIN} run --pair-width-px 0.01 --out ${CMAKE_CURRENT_BINARY_DIR}/run_pair_bad)
+  sgcal_refused_detector_value(pair_width --pair-width-px 0.01 "pair_width_px: expected 0 or in [0.05, 2], got 0.01")
   # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
   add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)
