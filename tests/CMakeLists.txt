@@ -43,7 +43,7 @@ add_test(NAME layers.includes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.s
 # Command-line behaviour: exit codes and messages (tests/cli_test.sh).
 set(SGCAL_BIN $<TARGET_FILE:sgcal>)
 # A value that CLI11's range admits and the detector refuses (DetectorOptions::Validate): `sgcal detect` and
-# `sgcal run` exit 2 before any output, naming the flag, then the field (pipeline/cli_options.h, kDetectorFlags).
+# `sgcal run` exit 2 with a message naming the flag, then the field (pipeline/cli_options.h, kDetectorFlags).
 function(sgcal_refused_detector_value name flag value message)
   add_test(NAME cli.detect_${name}_bad COMMAND ${CLI_TEST} 2 "${flag}: detector: ${message}" --
            ${SGCAL_BIN} detect ${flag} ${value} --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
