@@ -43,14 +43,15 @@ add_test(NAME layers.includes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.s
 # Command-line behaviour: exit codes and messages (tests/cli_test.sh).
 set(SGCAL_BIN $<TARGET_FILE:sgcal>)
 # A value that CLI11's range admits and the detector refuses (DetectorOptions::Validate): `sgcal detect` and
-# `sgcal run` exit 2 with a message naming the flag, then the field (pipeline/cli_options.h, kDetectorFlags).
+# `sgcal run` exit 2 with a message naming the flag, then the field (pipeline/cli_options.h, kDetectorFlags),
+# and write nothing.
 function(sgcal_refused_detector_value name flag value message)
-  add_test(NAME cli.detect_${name}_bad COMMAND ${CLI_TEST} 2 "${flag}: detector: ${message}" --
-           ${SGCAL_BIN} detect ${flag} ${value} --dataset ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
-           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_${name}_bad.json)
+  add_test(NAME cli.detect_${name}_bad COMMAND /bin/sh -c "rm -rf \"$4\" && \"$0\" 2 \"$1\" -- \"$2\" detect ${flag} ${value} --dataset \"$3\" --out \"$4\" && test ! -e \"$4\""
+           ${CLI_TEST} "${flag}: detector: ${message}" ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat
+           ${CMAKE_CURRENT_BINARY_DIR}/cli_${name}_bad.json)
   set_tests_properties(cli.detect_${name}_bad PROPERTIES DEPENDS cli.render_flat)
-  add_test(NAME cli.run_${name}_bad COMMAND ${CLI_TEST} 2 "${flag}: run: detector: ${message}" --
-           ${SGCAL_BIN} run ${flag} ${value} --out ${CMAKE_CURRENT_BINARY_DIR}/run_${name}_bad)
+  add_test(NAME cli.run_${name}_bad COMMAND /bin/sh -c "rm -rf \"$3\" && \"$0\" 2 \"$1\" -- \"$2\" run ${flag} ${value} --out \"$3\" && test ! -e \"$3\""
+           ${CLI_TEST} "${flag}: run: detector: ${message}" ${SGCAL_BIN} ${CMAKE_CURRENT_BINARY_DIR}/run_${name}_bad)
 endfunction()
 set(CLI_TEST ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh)
 add_test(NAME cli.scene_show_default COMMAND ${CLI_TEST} 0 "Pose plan: extreme_leg_lengths, 15 poses" -- ${SGCAL_BIN} scene show)
