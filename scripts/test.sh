@@ -20,7 +20,7 @@ presets=(ci norender)
 launcher=()
 if command -v ccache >/dev/null 2>&1; then
   export CCACHE_DIR="$PWD/build-ccache" CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)  # the project is C++ only
 fi
 for preset in "${presets[@]}"; do
   echo "== test.sh: preset $preset: configure, build, test" >&2
