@@ -44,10 +44,11 @@ auto ParseEnumList(const std::string& text, const std::string& option, const std
 struct DetectorFlag {
   std::string_view field, flag;
 };
-inline constexpr std::array<DetectorFlag, 5> kDetectorFlags = {{
+inline constexpr std::array<DetectorFlag, 6> kDetectorFlags = {{
     {"edge_candidates", "--edge-candidates"},
     {"model_error_scale", "--model-error-scale"},
     {"pair_width_px", "--pair-width-px"},
+    {"reach_error_scale", "--reach-error-scale"},
     {"step.inside_half_width_px", "--inside-reach-px"},
     {"step.profile_consistency_sd", "--profile-consistency"},
 }};

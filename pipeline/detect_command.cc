@@ -25,7 +25,8 @@ struct DetectArgs {
   bool model_free = false, force = false, fixed_edges = false, step_curvature = false, width_rescue = DetectorOptions{}.width_rescue,
        full_frame_edges = false;
   int threads = 2, edge_candidates = DetectorOptions{}.edge_candidates;
-  double model_error_scale = 3.0;
+  double model_error_scale = DetectorOptions{}.model_error_scale;
+  double reach_error_scale = DetectorOptions{}.reach_error_scale;
   double profile_consistency_sd = StepFitOptions{}.profile_consistency_sd;
   double inside_reach_px = StepFitOptions{}.inside_half_width_px;
   double pair_width_px = DetectorOptions{}.pair_width_px;
@@ -41,6 +42,7 @@ void RunDetect(const DetectArgs& a) {
   o.detector.edge_candidates = a.edge_candidates;
   o.detector.full_frame_edges = a.full_frame_edges;
   o.detector.model_error_scale = a.model_error_scale;
+  o.detector.reach_error_scale = a.reach_error_scale;
   o.detector.step.profile_consistency_sd = a.profile_consistency_sd;
   o.detector.step.inside_half_width_px = a.inside_reach_px;
   o.detector.pair_width_px = a.pair_width_px;
@@ -107,6 +109,11 @@ void AddDetectCommand(CLI::App& app) {
                   "Model detector: the reported outline offset sigma adds this many times the profiles' misfit "
                   "(residual beyond the image noise) over the edge slope to the edge points' scatter (default 3; "
                   "0: the scatter alone; docs/vision.md)")
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--reach-error-scale", a->reach_error_scale,
+                  "Model detector: each measured outline is refitted with the step fit reaching 1 px less into the "
+                  "leg, and the reported outline offset sigma adds this many times how far the line moved (the "
+                  "step model's error seen through its window; 0: off; docs/vision.md)")
       ->check(CLI::Range(0.0, 1000.0));
   cmd->add_option("--profile-consistency", a->profile_consistency_sd,
                   "Model detector: a profile whose own edge lies more than this many robust standard deviations "

@@ -183,6 +183,12 @@ if(SGCAL_BUILD_RENDER)
   add_test(NAME cli.detect_pair_width_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_pair_width_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/detect_pair_width)
   sgcal_refused_detector_value(pair_width --pair-width-px 0.01 "pair_width_px: expected 0 or in [0.05, 2], got 0.01")
+  # The reported outline sigma on the committed Cycles frames, with and without the reach error: within 1.5x.
+  add_test(NAME cli.detect_reach_error_cycles COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detect_reach_error_test.sh ${SGCAL_BIN}
+           ${CMAKE_CURRENT_BINARY_DIR}/detect_reach_error)
+  add_test(NAME cli.detect_reach_error_bad COMMAND ${CLI_TEST} 2 "--reach-error-scale" -- ${SGCAL_BIN} detect
+           --reach-error-scale -1 --dataset ${PROJECT_SOURCE_DIR}/tests/data/cycles-small
+           --out ${CMAKE_CURRENT_BINARY_DIR}/cli_reach_error_bad.json)
   # The second renderer (scripts/blender): skipped where Blender is not installed (it is optional).
   add_test(NAME blender.cycles_geometry COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_geometry_test.sh ${SGCAL_BIN}
            ${CMAKE_CURRENT_BINARY_DIR}/cli_render_flat ${CMAKE_CURRENT_BINARY_DIR}/blender_geometry)

@@ -58,6 +58,8 @@ std::string DetectorOptions::Validate() const {
     return fmt::format("pair_width_px: expected 0 or in [0.05, 2], got {}", pair_width_px);
   if (!(model_error_scale >= 0.0 && model_error_scale <= 1000.0))
     return fmt::format("model_error_scale: expected in [0, 1000], got {}", model_error_scale);
+  if (!(reach_error_scale >= 0.0 && reach_error_scale <= 1000.0))
+    return fmt::format("reach_error_scale: expected in [0, 1000], got {}", reach_error_scale);
   if (const std::string s = step.Validate(); !s.empty()) return "step." + s;
   if (!(clearance_margin_px >= 0.0)) return fmt::format("clearance_margin_px: expected >= 0, got {}", clearance_margin_px);
   if (!(min_clear_fraction >= 0.0 && min_clear_fraction <= 1.0))
@@ -346,7 +348,8 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     return Vec2(0.5 * (leg.segments_px[1 - i][0] + leg.segments_px[1 - i][1]));
   };
   // Outline i refined by the step fit (step_fit.h) from `initial` over its measured stretch and clear samples.
-  auto refine_line = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& initial) {
+  auto refine_line = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& initial,
+                         const StepFitOptions& step_options) {
     const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
     const Vec2 dir = (s1 - s0).normalized();
     const double len = (s1 - s0).norm();
@@ -355,7 +358,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     const auto usable = [&](const Vec2& p) { return ClearAt(clearance, dir.dot(p - s0), len); };
     const Vec2 inside = inside_of(leg, i);
     const int leg_side = initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
-    return RefineLineByStepFit(ideal_grey(), initial, from, to, o.step,
+    return RefineLineByStepFit(ideal_grey(), initial, from, to, step_options,
                                clearance.empty() ? std::function<bool(const Vec2&)>() : usable, leg_side);
   };
   // What the profiles' model does not explain (their residual beyond the image noise), as an offset:
@@ -369,6 +372,29 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
       f->covariance(1, 1) = f->sigma_offset_px * f->sigma_offset_px;
     }
   };
+  // The model error as the step fit's dependence on its window (DetectorOptions::reach_error_scale): outline i
+  // fitted again from the same start with the profiles reaching 1 px less into the leg, the largest distance
+  // between the two fits' lines at the measured stretch's ends and middle added to its sigma_offset_px.
+  StepFitOptions other_reach = o.step;
+  const double reach_px = o.step.inside_half_width_px > 0.0 ? o.step.inside_half_width_px : o.step.half_width_px;
+  other_reach.inside_half_width_px = reach_px >= 2.0 ? reach_px - 1.0 : std::min(reach_px + 1.0, o.step.half_width_px);
+  auto add_reach_error = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& start, LineFit* f) {
+    if (o.reach_error_scale <= 0.0) return;
+    const auto other = refine_line(leg, i, start, other_reach);
+    if (!other) return;
+    const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
+    const Vec2 dir = (s1 - s0).normalized();
+    const Vec2 from = s0 + o.end_margin_px * dir, to = s1 - o.end_margin_px * dir;
+    const Eigen::Vector3d& l0 = f->line;      // the step fit's, not yet oriented: as `start`
+    const Eigen::Vector3d& l1 = other->line;  // the same orientation (step_fit.h), both (a, b) unit
+    double moved = 0.0;
+    for (const Vec2& q : {from, to, Vec2(0.5 * (from + to))})
+      moved = std::max(moved, std::abs((l1.x() - l0.x()) * q.x() + (l1.y() - l0.y()) * q.y() + (l1.z() - l0.z())));
+    // A line that moved by more than the window did has gone to another edge: the window's change, 1 px, at most.
+    moved = std::min(moved, std::abs(other_reach.inside_half_width_px - reach_px));
+    f->sigma_offset_px = std::hypot(f->sigma_offset_px, o.reach_error_scale * moved);
+    f->covariance(1, 1) = f->sigma_offset_px * f->sigma_offset_px;
+  };
   // Orientation: the other outline (the leg's inside) on the side the prediction puts it.
   auto orient = [&](const PredictedLeg& leg, size_t i, LineFit* f) {
     const Vec2 inside = inside_of(leg, i);
@@ -380,9 +406,11 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   // A robust fit made final: refined by the step fit (when on), its model error added, oriented.
   auto refine_and_orient = [&](const PredictedLeg& leg, size_t i, LineFit* f) {
     if (refine)
-      if (const auto step = refine_line(leg, i, f->line)) {
+      if (const auto step = refine_line(leg, i, f->line, o.step)) {
+        const Eigen::Vector3d start = f->line;
         f->line = step->line;
         add_model_error(*step, f);
+        add_reach_error(leg, i, start, f);
       }
     orient(leg, i, f);
   };
@@ -522,13 +550,14 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
             if (!keep) continue;
             LineFit f = *other;
             if (refine)
-              if (const auto step = refine_line(leg, i, l)) {
+              if (const auto step = refine_line(leg, i, l, o.step)) {
                 for (const Vec2& end : {from, to}) {
                   const Vec2 q = end - dist(l, end) * Vec2(l.x(), l.y());  // on the unrefined line
                   keep = keep && std::abs(dist(step->line, q)) <= 0.5 * kCandidateApartPx;
                 }
                 f.line = step->line;
                 add_model_error(*step, &f);
+                add_reach_error(leg, i, l, &f);
               }
             if (!keep) continue;
             orient(leg, i, &f);
@@ -645,7 +674,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         Vec2 nj(-t.y(), t.x());
         if (nj.dot(Vec2(leg.lines_px[j].x(), leg.lines_px[j].y())) < 0.0) nj = -nj;
         const Eigen::Vector3d initial(nj.x(), nj.y(), -nj.dot(moved[0]));
-        const auto step = refine_line(leg, j, initial);
+        const auto step = refine_line(leg, j, initial, o.step);
         const double noise = edge_stats.image_noise;
         if (step && step->jump_grey >= 5.0 * noise && step->rms_grey <= 2.0 * noise) {
           // The band's edge points on the refitted line: its support, and its uncertainty as every outline's,
@@ -661,6 +690,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
             const Vec2 n(f.line.x(), f.line.y());
             f.centroid_px -= (n.dot(f.centroid_px) + f.line.z()) * n;  // onto the refitted line
             add_model_error(*step, &f);
+            add_reach_error(leg, j, initial, &f);
             orient(leg, j, &f);
             if (width_consistent(j == 0 ? f.line : obs.lines[0].line, j == 1 ? f.line : obs.lines[1].line)) {
               obs.lines[j] = f;

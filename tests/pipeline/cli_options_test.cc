@@ -24,6 +24,7 @@ TEST(CliOptionsTest, EveryDetectorFlagLeadsTheMessageOfTheFieldItSets) {
       {"--edge-candidates", [](DetectorOptions& o) { o.edge_candidates = 0; }},
       {"--model-error-scale", [](DetectorOptions& o) { o.model_error_scale = -1.0; }},
       {"--pair-width-px", [](DetectorOptions& o) { o.pair_width_px = 0.01; }},
+      {"--reach-error-scale", [](DetectorOptions& o) { o.reach_error_scale = -1.0; }},
       {"--inside-reach-px", [](DetectorOptions& o) { o.step.inside_half_width_px = 0.5; }},
       {"--profile-consistency", [](DetectorOptions& o) { o.step.profile_consistency_sd = -1.0; }},
   };

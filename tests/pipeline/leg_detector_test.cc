@@ -185,8 +185,10 @@ namespace {
 struct OffsetStats {
   int lines = 0;
   double offset2 = 0.0;
+  double sigma2 = 0.0;     // the sum of the detector's sigma_offset_px^2 over the same samples
   std::vector<double> z;  // |offset| / the detector's sigma_offset_px of that line
   double rms() const { return lines ? std::sqrt(offset2 / lines) : 0.0; }
+  double sigma_rms() const { return lines ? std::sqrt(sigma2 / lines) : 0.0; }
   double median_z() const {
     std::vector<double> v = z;
     std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -198,7 +200,8 @@ struct OffsetStats {
 // and with distortion (k1 = -0.08, k2 = 0.01, as a real 6 mm lens): the model
 // detector's outlines against the analytic ideal lines.
 OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::kModelStep,
-                             double model_error_scale = DetectorOptions{}.model_error_scale) {
+                             double model_error_scale = DetectorOptions{}.model_error_scale,
+                             double reach_error_scale = DetectorOptions{}.reach_error_scale) {
   Scene scene = DefaultScene();
   Camera& cam = scene.cameras[0];
   if (distorted) cam.intrinsics.distortion = {-0.08, 0.01, 0.0, 0.0, 0.0};
@@ -231,6 +234,7 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
     DetectorOptions o;
     o.kind = kind;
     o.model_error_scale = model_error_scale;
+    o.reach_error_scale = reach_error_scale;
     for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
       if (obs.status != LegStatus::kOk) continue;
       const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
@@ -241,6 +245,7 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
           const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
           s.offset2 += offset * offset;
           s.z.push_back(std::abs(offset) / obs.lines[i].sigma_offset_px);
+          s.sigma2 += obs.lines[i].sigma_offset_px * obs.lines[i].sigma_offset_px;
           ++s.lines;
         }
       }
@@ -270,17 +275,31 @@ TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
 // default run's images, 4.6 on Cycles'); adding the step model's misfit over
 // the edge slope (model_error_scale 3) brings the median toward that of a
 // standard normal, 0.674 (0.83 on the default run, 1.6 on Cycles; docs/vision.md;
-// on this test's 16-spp frames measured 1.71 -> 1.30).
+// on this test's 16-spp frames measured 1.71 -> 1.30). The step fit's dependence on its window
+// (reach_error_scale 1, on by default) adds what the misfit does not show: the RMS of the reported sigmas
+// against the RMS of the actual offsets (issue 15: within 1.5x) went 0.92 -> 1.13 on the default run's images,
+// 0.55 -> 0.86 on Cycles' (cli.detect_reach_error_cycles), 0.14-0.70 -> 0.64-1.17 on the generalisation suite;
+// on this test's frames 0.91 -> 1.02, the median |offset| / sigma 1.30 -> 0.70.
 TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
-  const OffsetStats scatter_only = PhotorealOffsets(false, DetectorKind::kModelStep, 0.0);
-  const OffsetStats with_model = PhotorealOffsets(false);
+  const OffsetStats scatter_only = PhotorealOffsets(false, DetectorKind::kModelStep, 0.0, 0.0);
+  const OffsetStats with_model = PhotorealOffsets(false, DetectorKind::kModelStep, 3.0, 0.0);
+  const OffsetStats with_reach = PhotorealOffsets(false);
   std::printf("[ figures  ] model detector, camera 1, 3 poses: median |offset| / sigma_offset %.2f with the edge "
-              "scatter alone, %.2f with the model error (a standard normal: 0.674)\n",
-              scatter_only.median_z(), with_model.median_z());
+              "scatter alone, %.2f with the model error, %.2f with the reach error too (a standard normal: 0.674); "
+              "sigma_offset RMS / offset RMS %.2f, %.2f, %.2f\n",
+              scatter_only.median_z(), with_model.median_z(), with_reach.median_z(),
+              scatter_only.sigma_rms() / scatter_only.rms(), with_model.sigma_rms() / with_model.rms(),
+              with_reach.sigma_rms() / with_reach.rms());
   ASSERT_EQ(scatter_only.lines, with_model.lines);  // the same lines: only the sigmas differ
+  ASSERT_EQ(scatter_only.lines, with_reach.lines);
   EXPECT_NEAR(scatter_only.rms(), with_model.rms(), 1e-12);
+  EXPECT_NEAR(scatter_only.rms(), with_reach.rms(), 1e-12);
   EXPECT_LT(std::abs(with_model.median_z() - 0.674), std::abs(scatter_only.median_z() - 0.674));
   EXPECT_GT(with_model.median_z(), 0.4);  // not inflated beyond the actual error
+  EXPECT_GT(with_reach.median_z(), 0.4);
+  EXPECT_GE(with_reach.sigma_rms(), with_model.sigma_rms());
+  EXPECT_GE(with_reach.sigma_rms() / with_reach.rms(), 1.0 / 1.5);
+  EXPECT_LE(with_reach.sigma_rms() / with_reach.rms(), 1.5);
 }
 
 // Seeded varied scenes (scenes/random_scene.h), every camera at 2 poses of each plan, the exact model's
