@@ -557,7 +557,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
                 }
                 f.line = step->line;
                 add_model_error(*step, &f);
-                add_reach_error(leg, i, l, &f);
+                if (keep) add_reach_error(leg, i, l, &f);
               }
             if (!keep) continue;
             orient(leg, i, &f);
