@@ -74,10 +74,12 @@ void BM_ImageNoiseSigma(benchmark::State& state) {
 }
 BENCHMARK(BM_ImageNoiseSigma)->Unit(benchmark::kMillisecond);
 
-void BM_DetectLegs(benchmark::State& state, DetectorKind kind, bool full_frame_edges = false) {
+void BM_DetectLegs(benchmark::State& state, DetectorKind kind, bool full_frame_edges = false,
+                   double reach_error_scale = DetectorOptions{}.reach_error_scale) {
   DetectorOptions o;
   o.kind = kind;
   o.full_frame_edges = full_frame_edges;
+  o.reach_error_scale = reach_error_scale;
   for (auto _ : state) {
     auto legs = DetectLegs(F().grey, F().scene.cameras[0].intrinsics, F().prediction.legs, F().scene.platform.leg().radius_m, o);
     benchmark::DoNotOptimize(legs.data());
@@ -88,10 +90,16 @@ void BM_DetectDevernay(benchmark::State& state) { BM_DetectLegs(state, DetectorK
 void BM_DetectModel(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kModelStep); }
 // The model detector with the whole frame's edges (as before 2026-12-20).
 void BM_DetectModelFullFrame(benchmark::State& state) { BM_DetectLegs(state, DetectorKind::kModelStep, true); }
+// The model detector without the second step fit per outline that its reported sigma's reach error takes
+// (as before 2026-12-25).
+void BM_DetectModelNoReachError(benchmark::State& state) {
+  BM_DetectLegs(state, DetectorKind::kModelStep, false, 0.0);
+}
 BENCHMARK(BM_DetectBaseline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectDevernay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectModel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DetectModelFullFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DetectModelNoReachError)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sgcal
