@@ -113,7 +113,7 @@ struct DetectorOptions {
   // one that does not (a polished leg's last pixels in a path-traced or real image) moves with it. A move of more
   // than the window's 1 px change counts as 1 px (the line went to another edge). 0: off. With 1 the reported
   // sigma_offset RMS is 0.82-1.17x the actual offset RMS on sgcal's, sgcal --reflections and Cycles images and
-  // on 7 of the generalisation suite's 8 scenes (0.14-0.92x without it; docs/vision.md).
+  // on 7 of the generalisation suite's 8 scenes (0.14-0.92x without it; 24 Cycles frames 0.50 -> 0.80; docs/vision.md).
   double reach_error_scale = 1.0;
   // Clearance (scenes/outline_visibility.h): the prediction marks where another part of the model hides or
   // crowds each outline within band_px + clearance_margin_px (the margin for the a priori model's error);
