@@ -349,7 +349,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   };
   // Outline i refined by the step fit (step_fit.h) from `initial` over its measured stretch and clear samples.
   auto refine_line = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& initial,
-                         const StepFitOptions& step_options) {
+                         const StepFitOptions& step_options, const StepFit* warm_start = nullptr) {
     const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
     const Vec2 dir = (s1 - s0).normalized();
     const double len = (s1 - s0).norm();
@@ -359,7 +359,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
     const Vec2 inside = inside_of(leg, i);
     const int leg_side = initial.x() * inside.x() + initial.y() * inside.y() + initial.z() > 0.0 ? 1 : -1;
     return RefineLineByStepFit(ideal_grey(), initial, from, to, step_options,
-                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable, leg_side);
+                               clearance.empty() ? std::function<bool(const Vec2&)>() : usable, leg_side, warm_start);
   };
   // What the profiles' model does not explain (their residual beyond the image noise), as an offset:
   // misfit / edge slope, with the slope 2|a| phi(0) / s of the fitted blurred step.
@@ -378,9 +378,12 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
   StepFitOptions other_reach = o.step;
   const double reach_px = o.step.inside_half_width_px > 0.0 ? o.step.inside_half_width_px : o.step.half_width_px;
   other_reach.inside_half_width_px = reach_px >= 2.0 ? reach_px - 1.0 : std::min(reach_px + 1.0, o.step.half_width_px);
-  auto add_reach_error = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& start, LineFit* f) {
+  other_reach.tolerance_px = std::max(o.step.tolerance_px, 3e-3);  // an uncertainty: 0.003 px is close enough
+  // `first` is the step fit from `start` that gave f's line (the second fit starts at its solution).
+  auto add_reach_error = [&](const PredictedLeg& leg, size_t i, const Eigen::Vector3d& start, const StepFit& first,
+                             LineFit* f) {
     if (o.reach_error_scale <= 0.0) return;
-    const auto other = refine_line(leg, i, start, other_reach);
+    const auto other = refine_line(leg, i, start, other_reach, &first);
     if (!other) return;
     const Vec2 s0 = leg.segments_px[i][0], s1 = leg.segments_px[i][1];
     const Vec2 dir = (s1 - s0).normalized();
@@ -410,7 +413,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
         const Eigen::Vector3d start = f->line;
         f->line = step->line;
         add_model_error(*step, f);
-        add_reach_error(leg, i, start, f);
+        add_reach_error(leg, i, start, *step, f);
       }
     orient(leg, i, f);
   };
@@ -557,7 +560,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
                 }
                 f.line = step->line;
                 add_model_error(*step, &f);
-                if (keep) add_reach_error(leg, i, l, &f);
+                if (keep) add_reach_error(leg, i, l, *step, &f);
               }
             if (!keep) continue;
             orient(leg, i, &f);
@@ -690,7 +693,7 @@ std::vector<LegObservation> DetectLegs(const cv::Mat& image, const PinholeIntrin
             const Vec2 n(f.line.x(), f.line.y());
             f.centroid_px -= (n.dot(f.centroid_px) + f.line.z()) * n;  // onto the refitted line
             add_model_error(*step, &f);
-            add_reach_error(leg, j, initial, &f);
+            add_reach_error(leg, j, initial, *step, &f);
             orient(leg, j, &f);
             if (width_consistent(j == 0 ? f.line : obs.lines[0].line, j == 1 ? f.line : obs.lines[1].line)) {
               obs.lines[j] = f;

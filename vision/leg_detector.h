@@ -106,13 +106,14 @@ struct DetectorOptions {
   // added in quadrature to the edge points' scatter. 0: the scatter alone.
   double model_error_scale = 3.0;
   // kModelStep: the step model's error seen as the fit's dependence on its own window (`sgcal detect
-  // --reach-error-scale`). Each measured outline is fitted again from the same start with the profiles reaching 1 px less
+  // --reach-error-scale`). Each measured outline is fitted again from the same start (the solver warm-started at the
+  // first fit's solution, to 3e-3 px) with the profiles reaching 1 px less
   // into the leg (1 px more where they reach only 1 px), and reach_error_scale x the largest distance between the
   // two lines (at the measured stretch's ends and middle) is added in quadrature to sigma_offset_px. The lines
   // themselves are not changed. A step model that fits the shading gives about the same edge with either window;
   // one that does not (a polished leg's last pixels in a path-traced or real image) moves with it. A move of more
   // than the window's 1 px change counts as 1 px (the line went to another edge). 0: off. With 1 the reported
-  // sigma_offset RMS is 0.82-1.17x the actual offset RMS on sgcal's, sgcal --reflections and Cycles images and
+  // sigma_offset RMS is 0.80-1.13x the actual offset RMS on sgcal's, sgcal --reflections and Cycles images and
   // on 7 of the generalisation suite's 8 scenes (0.14-0.92x without it; 24 Cycles frames 0.50 -> 0.80; docs/vision.md).
   double reach_error_scale = 1.0;
   // Clearance (scenes/outline_visibility.h): the prediction marks where another part of the model hides or

@@ -106,7 +106,7 @@ double TabulatedErf(double x) {
 // residual norm by reweighting: the problem ceres::Solve had, without its general sparse
 // machinery (which was most of the detector's time). Returns the robust cost (not finite: failed).
 double SolveJoint(const std::vector<const ProfileCost*>& costs, size_t N, double huber, double span, double* line,
-                  double* blur, std::vector<std::array<double, 4>>* profiles_io) {
+                  double* blur, std::vector<std::array<double, 4>>* profiles_io, double tolerance_px) {
   const size_t K = costs.size();
   auto& profiles = *profiles_io;
   // One evaluation of every profile at a point: residuals and Jacobians (kept, so that an accepted
@@ -205,8 +205,8 @@ double SolveJoint(const std::vector<const ProfileCost*>& costs, size_t N, double
         trial = trial_eval.cost;
       }
       if (trial < cost) {
-        // Ceres's default function tolerance; or a step below 1e-6 px along the whole line.
-        converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < 1e-6;
+        // Ceres's default function tolerance; or a step below tolerance_px (1e-6 px by default) along the whole line.
+        converged = cost - trial <= 1e-6 * cost || std::abs(dg[0]) + span * std::abs(dg[1]) < tolerance_px;
         line[0] = trial_line[0];
         line[1] = trial_line[1];
         blur[0] = trial_blur[0];
@@ -468,12 +468,15 @@ std::string StepFitOptions::Validate() const {
     return fmt::format("profile_consistency_sd: expected in [0, 1000], got {}", profile_consistency_sd);
   if (profile_consistency_rounds < 0 || profile_consistency_rounds > 100)
     return fmt::format("profile_consistency_rounds: expected in [0, 100], got {}", profile_consistency_rounds);
+  if (!(tolerance_px > 0.0 && tolerance_px <= 0.1))
+    return fmt::format("tolerance_px: expected in (0, 0.1], got {}", tolerance_px);
   return "";
 }
 
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& l0, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& o,
-                                           const std::function<bool(const Vec2&)>& usable, int leg_side) {
+                                           const std::function<bool(const Vec2&)>& usable, int leg_side,
+                                           const StepFit* warm) {
   SGCAL_CHECK(leg_side >= -1 && leg_side <= 1, "step fit: leg_side must be -1, 0 or +1");
   const std::string invalid = o.Validate();
   SGCAL_CHECK(invalid.empty(), "step fit options: " + invalid);
@@ -516,13 +519,22 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   std::vector<std::unique_ptr<ProfileCost>> owned;  // not movable (a ceres::CostFunction)
   std::vector<const ProfileCost*> costs;
   profiles.resize(samples.size());
+  // A warm start inside this window: the other fit's unknowns, each profile's by its position along the line.
+  const bool warm_inside = warm && std::isfinite(warm->delta_px) && !outside_window(warm->delta_px) &&
+                           warm->profile_taus.size() == warm->profile_unknowns.size();
+  if (warm_inside) line[0] = warm->delta_px, line[1] = warm->phi_rad, blur[0] = warm->blur_parameter;
   for (size_t k = 0; k < samples.size(); ++k) {
     const auto& I = samples[k];
     profiles[k] = {0.5 * (I.front() + I.back()), 0.5 * (I.back() - I.front()), 0.0, 0.0};
+    if (warm_inside) {
+      const auto at = std::lower_bound(warm->profile_taus.begin(), warm->profile_taus.end(), taus[k] - 1e-9);
+      if (at != warm->profile_taus.end() && std::abs(*at - taus[k]) <= 1e-9)
+        profiles[k] = warm->profile_unknowns[static_cast<size_t>(at - warm->profile_taus.begin())];
+    }
     owned.push_back(std::make_unique<ProfileCost>(offsets, I, taus[k], inside));
     costs.push_back(owned.back().get());
   }
-  double cost = SolveJoint(costs, N, o.huber_scale, span, line, blur, &profiles);
+  double cost = SolveJoint(costs, N, o.huber_scale, span, line, blur, &profiles, o.tolerance_px);
   int rejected = 0;
   // Profiles inconsistent with the others left out and the line refitted, while some are (at most
   // `profile_consistency_rounds` times, keeping at least 10 and half of them); a refit that fails keeps the last.
@@ -544,7 +556,8 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
     const size_t out = costs.size() - kept_costs.size();
     if (out == 0 || kept_costs.size() < 10 || 2 * kept_costs.size() < samples.size()) break;
     double kept_line[2] = {line[0], line[1]}, kept_blur[1] = {blur[0]};
-    const double kept_cost = SolveJoint(kept_costs, N, o.huber_scale, span, kept_line, kept_blur, &kept_profiles);
+    const double kept_cost =
+        SolveJoint(kept_costs, N, o.huber_scale, span, kept_line, kept_blur, &kept_profiles, o.tolerance_px);
     if (!std::isfinite(kept_cost) || !std::isfinite(kept_line[0]) || outside_window(kept_line[0])) break;
     cost = kept_cost, line[0] = kept_line[0], line[1] = kept_line[1], blur[0] = kept_blur[0];
     costs.swap(kept_costs), profiles.swap(kept_profiles), taus.swap(kept_taus), edges.swap(kept_edges);
@@ -562,6 +575,9 @@ std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Ve
   fit.rejected_profiles = rejected;
   for (const auto& pk : profiles) fit.jump_grey += 2.0 * std::abs(pk[1]) / static_cast<double>(profiles.size());
   fit.rms_grey = std::sqrt(2.0 * cost / static_cast<double>(profiles.size() * offsets.size()));
+  fit.delta_px = line[0], fit.phi_rad = line[1], fit.blur_parameter = blur[0];
+  fit.profile_taus = taus;
+  fit.profile_unknowns = profiles;
   return fit;
 }
 

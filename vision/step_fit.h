@@ -47,9 +47,11 @@
 // about each refitted line).
 #pragma once
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <ceres/cost_function.h>
 #include <opencv2/core.hpp>
@@ -79,6 +81,10 @@ struct StepFitOptions {
   // vs 0.0133-0.0161 px) but adds an outward bias of +0.006..+0.012 px and leaves ml's dX where it was (mean
   // 0.205 vs 0.198 mm); on Cycles images it helps a little (bias -0.114 vs -0.139 px; docs/vision.md).
   bool square_root_ramp = false;
+  // The solver stops when a step moves the edge by less than this along the whole stretch (or lowers the cost by
+  // less than 1e-6 of itself). The detector's second fit for its reported sigma (DetectorOptions::
+  // reach_error_scale) uses 3e-3 px: its move is an uncertainty, a few thousandths of a pixel do not matter.
+  double tolerance_px = 1e-6;
 
   // "" when the options are usable, else what is wrong (field, expected, got).
   std::string Validate() const;
@@ -91,6 +97,12 @@ struct StepFit {
   double jump_grey = 0.0;  // mean |2 a_k|: the step's height across the edge
   int profiles = 0;
   int rejected_profiles = 0;  // left out as inconsistent with the others
+  // The solver's unknowns at the solution, for a warm start of another fit from the same initial line and
+  // stretch (RefineLineByStepFit's `warm_start`): the edge's offset and angle in the initial line's frame, the
+  // blur parameter, and each profile's position along the line with its four linear unknowns.
+  double delta_px = 0.0, phi_rad = 0.0, blur_parameter = 0.0;
+  std::vector<double> profile_taus;
+  std::vector<std::array<double, 4>> profile_unknowns;
 };
 
 // The error function as the step fit's model evaluates it: tabulated (cubic Hermite, nodes 1/256 apart),
@@ -118,10 +130,13 @@ class ProfileCost : public ceres::CostFunction {
 // with `usable`, only the profiles whose centre (on the initial line) it accepts; `leg_side` (+1, -1) the side
 // of the initial line (along its normal (a, b)) where the cylinder is, for options.square_root_ramp and
 // options.inside_half_width_px, 0 when unknown (the profiles symmetric, both ramps linear).
-// Nothing when fewer than 10 profiles are usable or the edge leaves the sampled window. The options must pass
-// Validate() (checked).
+// Nothing when fewer than 10 profiles are usable or the edge leaves the sampled window. With `warm_start`, a fit
+// of the same image from the same initial line, stretch and `usable` (with other options, e.g. another reach),
+// the solver starts at its solution instead of the initial line (fewer iterations; cold where its edge lies
+// outside this window). The options must pass Validate() (checked).
 std::optional<StepFit> RefineLineByStepFit(const cv::Mat& image, const Eigen::Vector3d& initial_line, const Vec2& from,
                                            const Vec2& to, const StepFitOptions& options = {},
-                                           const std::function<bool(const Vec2&)>& usable = {}, int leg_side = 0);
+                                           const std::function<bool(const Vec2&)>& usable = {}, int leg_side = 0,
+                                           const StepFit* warm_start = nullptr);
 
 }  // namespace sgcal

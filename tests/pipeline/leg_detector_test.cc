@@ -277,8 +277,8 @@ TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
 // standard normal, 0.674 (0.83 on the default run, 1.6 on Cycles; docs/vision.md;
 // on this test's 16-spp frames measured 1.71 -> 1.30). The step fit's dependence on its window
 // (reach_error_scale 1, on by default) adds what the misfit does not show: the RMS of the reported sigmas
-// against the RMS of the actual offsets (issue 15: within 1.5x) went 0.92 -> 1.13 on the default run's images,
-// 0.55 -> 0.86 on Cycles' (cli.detect_reach_error_cycles), 0.14-0.70 -> 0.64-1.17 on the generalisation suite;
+// against the RMS of the actual offsets (issue 15: within 1.5x) went 0.92 -> 1.11 on the default run's images,
+// 0.55 -> 0.86 on Cycles' (cli.detect_reach_error_cycles), 0.14-0.70 -> 0.64-1.13 on the generalisation suite;
 // on this test's frames 0.91 -> 1.02, the median |offset| / sigma 1.30 -> 0.70.
 TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
   const OffsetStats scatter_only = PhotorealOffsets(false, DetectorKind::kModelStep, 0.0, 0.0);

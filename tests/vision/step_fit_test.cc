@@ -416,6 +416,52 @@ TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
   }
 }
 
+// A warm start (the detector's second fit for its reach error, leg_detector.h) reaches the minimum the cold fit
+// from the same initial line reaches: started at the solution of a fit with the same options it stays there,
+// and started at the 4-px reach's solution a 3-px reach lands where the 3-px fit alone does, on the grazing
+// reflection (whose two reaches give edges 0.06 px apart) and on the model's own linear ramps (0.0005 px).
+TEST(StepFitTest, AWarmStartReachesTheColdFitsMinimum) {
+  const double sigma = 0.6;
+  for (const bool grazing : {true, false}) {
+    auto sharp = [grazing](double y) {  // y > 0 inside the leg
+      if (y <= 0.0) return 150.0 - 2.0 * y;
+      return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
+    };
+    const double angle = 0.35;
+    const Vec2 c(100.3, 80.6);
+    const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
+    const cv::Mat img = EdgeImage(sharp, sigma, truth);
+    const Vec2 t(-truth.y(), truth.x());
+    const Vec2 from = c - 50.0 * t, to = c + 50.0 * t;
+    const Eigen::Vector3d start(truth.x(), truth.y(), truth.z() - 0.3);
+    StepFitOptions reach3;
+    reach3.inside_half_width_px = 3.0;
+    const auto full = RefineLineByStepFit(img, start, from, to, {}, {}, +1);
+    const auto cold3 = RefineLineByStepFit(img, start, from, to, reach3, {}, +1);
+    ASSERT_TRUE(full && cold3);
+    const auto again = RefineLineByStepFit(img, start, from, to, {}, {}, +1, &*full);
+    const auto warm3 = RefineLineByStepFit(img, start, from, to, reach3, {}, +1, &*full);
+    ASSERT_TRUE(again && warm3);
+    ASSERT_EQ(full->profile_taus.size(), full->profile_unknowns.size());
+    EXPECT_EQ(static_cast<int>(full->profile_taus.size()), full->profiles);
+    // Distance between two lines at the stretch's ends.
+    auto apart = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      double worst = 0.0;
+      for (const Vec2& q : {from, to}) worst = std::max(worst, std::abs((a - b).dot(Eigen::Vector3d(q.x(), q.y(), 1.0))));
+      return worst;
+    };
+    std::printf("%s: reach 4 vs 3 px %.4f px apart; warm vs cold: %.2g px (same options), %.2g px (reach 3)\n",
+                grazing ? "grazing reflection" : "linear ramps", apart(full->line, cold3->line),
+                apart(full->line, again->line), apart(cold3->line, warm3->line));
+    // Within what the solver's function tolerance (1e-6 of the cost) leaves: measured 6e-6 px at most.
+    EXPECT_LT(apart(full->line, again->line), 1e-4);
+    EXPECT_LT(apart(cold3->line, warm3->line), 1e-4);
+    if (grazing) {
+      EXPECT_GT(apart(full->line, cold3->line), 0.05);  // the move the reach error reports
+    }
+  }
+}
+
 // Each field out of its range is refused with its name, what was expected and what was given; the defaults and
 // the documented reaches pass.
 TEST(StepFitTest, OptionsValidateNamesTheField) {
@@ -444,6 +490,8 @@ TEST(StepFitTest, OptionsValidateNamesTheField) {
       {[](StepFitOptions* o) { o->initial_blur_px = std::numeric_limits<double>::infinity(); }, "initial_blur_px: expected finite and > 0, got inf"},
       {[](StepFitOptions* o) { o->profile_consistency_sd = -1.0; }, "profile_consistency_sd: expected in [0, 1000], got -1"},
       {[](StepFitOptions* o) { o->profile_consistency_rounds = 101; }, "profile_consistency_rounds: expected in [0, 100], got 101"},
+      {[](StepFitOptions* o) { o->tolerance_px = 0.0; }, "tolerance_px: expected in (0, 0.1], got 0"},
+      {[](StepFitOptions* o) { o->tolerance_px = 0.5; }, "tolerance_px: expected in (0, 0.1], got 0.5"},
   };
   for (const Case& c : cases) {
     StepFitOptions o;
