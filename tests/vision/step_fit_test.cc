@@ -386,13 +386,17 @@ TEST(StepFitTest, CylinderEdgeIsFoundWithTheSquareRootRamp) {
 // a third smaller (measured 0.274 px; asserted below 0.75x). On the model's
 // own shape (a blurred step with linear ramps) both stay on the line (measured
 // at most 0.0022 px).
+// The unblurred intensity at signed distance y from the silhouette (y > 0 inside the leg): a grazing reflection
+// (as bright as the background at the edge, darkening over 2-3 px) or the step model's own linear ramps.
+double LegEdgeIntensity(bool grazing, double y) {
+  if (y <= 0.0) return 150.0 - 2.0 * y;
+  return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
+}
+
 TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
   const double sigma = 0.6;
   for (const bool grazing : {true, false}) {
-    auto sharp = [grazing](double y) {  // y > 0 inside the leg
-      if (y <= 0.0) return 150.0 - 2.0 * y;
-      return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
-    };
+    auto sharp = [grazing](double y) { return LegEdgeIntensity(grazing, y); };
     for (const double angle : {0.35, -1.2}) {
       const Vec2 c(100.3, 80.6);
       const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
@@ -423,10 +427,7 @@ TEST(StepFitTest, AShorterReachIntoTheLegFollowsAGrazingReflection) {
 TEST(StepFitTest, AWarmStartReachesTheColdFitsMinimum) {
   const double sigma = 0.6;
   for (const bool grazing : {true, false}) {
-    auto sharp = [grazing](double y) {  // y > 0 inside the leg
-      if (y <= 0.0) return 150.0 - 2.0 * y;
-      return grazing ? 40.0 + 80.0 * std::exp(-y / 1.2) : 70.0 + 6.0 * y;
-    };
+    auto sharp = [grazing](double y) { return LegEdgeIntensity(grazing, y); };
     const double angle = 0.35;
     const Vec2 c(100.3, 80.6);
     const Eigen::Vector3d truth(std::cos(angle), std::sin(angle), -(std::cos(angle) * c.x() + std::sin(angle) * c.y()));
