@@ -198,10 +198,17 @@ struct OffsetStats {
 
 // Photoreal, noisy images of camera 1 at three poses, through a lens without
 // and with distortion (k1 = -0.08, k2 = 0.01, as a real 6 mm lens): the model
-// detector's outlines against the analytic ideal lines.
-OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::kModelStep,
-                             double model_error_scale = DetectorOptions{}.model_error_scale,
-                             double reach_error_scale = DetectorOptions{}.reach_error_scale) {
+// detector's outlines against the analytic ideal lines, one OffsetStats per detector variant (the images
+// rendered once for all of them).
+DetectorOptions WithKind(DetectorKind kind) {
+  DetectorOptions o;
+  o.kind = kind;
+  return o;
+}
+
+std::vector<OffsetStats> PhotorealOffsets(bool distorted,
+                                          const std::vector<DetectorOptions>& variants = {
+                                              WithKind(DetectorKind::kModelStep)}) {
   Scene scene = DefaultScene();
   Camera& cam = scene.cameras[0];
   if (distorted) cam.intrinsics.distortion = {-0.08, 0.01, 0.0, 0.0, 0.0};
@@ -212,7 +219,7 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
   plan.count = 3;
   const std::vector<Iso3> poses = ResolvePosePlan(scene.platform, plan, 9);
   const DistortionRemap remap = distorted ? MakeDistortionRemap(cam.intrinsics) : DistortionRemap{};
-  OffsetStats s;
+  std::vector<OffsetStats> stats(variants.size());
   for (size_t k = 0; k < poses.size(); ++k) {
     RenderedImage img = renderer.Render(scene, cam, distorted ? remap.wide : cam.intrinsics, poses[k]);
     std::vector<float> value = distorted ? Remap(remap, img.value, false) : img.value;
@@ -231,34 +238,43 @@ OffsetStats PhotorealOffsets(bool distorted, DetectorKind kind = DetectorKind::k
         predicted.push_back({leg, t.image.lines_px, t.image.segments_px,
                              ClassifyOutline(solids, cam.intrinsics, leg, t.image, {96, 8.0})});
     }
-    DetectorOptions o;
-    o.kind = kind;
-    o.model_error_scale = model_error_scale;
-    o.reach_error_scale = reach_error_scale;
-    for (const LegObservation& obs : DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, o)) {
-      if (obs.status != LegStatus::kOk) continue;
-      const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
-      for (size_t i = 0; i < 2; ++i) {
-        const auto& l = obs.lines[i].line;
-        for (double f : {0.25, 0.5, 0.75}) {
-          const Vec2 p = t.image.segments_px[i][0] + f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
-          const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
-          s.offset2 += offset * offset;
-          s.z.push_back(std::abs(offset) / obs.lines[i].sigma_offset_px);
-          s.sigma2 += obs.lines[i].sigma_offset_px * obs.lines[i].sigma_offset_px;
-          ++s.lines;
+    for (size_t v = 0; v < variants.size(); ++v) {
+      OffsetStats& s = stats[v];
+      for (const LegObservation& obs :
+           DetectLegs(grey, cam.intrinsics, predicted, scene.platform.leg().radius_m, variants[v])) {
+        if (obs.status != LegStatus::kOk) continue;
+        const LegTruth& t = truth.legs[static_cast<size_t>(obs.index - 1)];
+        for (size_t i = 0; i < 2; ++i) {
+          const auto& l = obs.lines[i].line;
+          for (double f : {0.25, 0.5, 0.75}) {
+            const Vec2 p = t.image.segments_px[i][0] + f * (t.image.segments_px[i][1] - t.image.segments_px[i][0]);
+            const double offset = l.x() * p.x() + l.y() * p.y() + l.z();
+            s.offset2 += offset * offset;
+            s.z.push_back(std::abs(offset) / obs.lines[i].sigma_offset_px);
+            s.sigma2 += obs.lines[i].sigma_offset_px * obs.lines[i].sigma_offset_px;
+            ++s.lines;
+          }
         }
       }
     }
   }
-  return s;
+  return stats;
+}
+
+DetectorOptions WithErrorScales(double model_error_scale, double reach_error_scale) {
+  DetectorOptions o = WithKind(DetectorKind::kModelStep);
+  o.model_error_scale = model_error_scale;
+  o.reach_error_scale = reach_error_scale;
+  return o;
 }
 
 // Issue 11's target: with distortion within 1.2x of the same scene without.
 TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
-  const OffsetStats pinhole = PhotorealOffsets(false), lens = PhotorealOffsets(true);
-  // Without the step fit (what the model detector fell back to with distortion before).
-  const OffsetStats lens_edges = PhotorealOffsets(true, DetectorKind::kDevernayTls);
+  const OffsetStats pinhole = PhotorealOffsets(false)[0];
+  // With the lens: the model detector, and without the step fit (what it fell back to with distortion before).
+  const std::vector<OffsetStats> with_lens =
+      PhotorealOffsets(true, {WithKind(DetectorKind::kModelStep), WithKind(DetectorKind::kDevernayTls)});
+  const OffsetStats &lens = with_lens[0], &lens_edges = with_lens[1];
   std::printf("[ figures  ] model detector, photoreal + sensor noise, camera 1, 3 poses: outline offset RMS %.4f px "
               "(%d samples) without distortion, %.4f px (%d) with k1 = -0.08, k2 = 0.01: ratio %.2f; sub-pixel "
               "edges alone with the lens: %.4f px\n",
@@ -281,9 +297,10 @@ TEST(LegDetectorTest, ModelDetectorIsAsAccurateThroughADistortingLens) {
 // 0.55 -> 0.86 on Cycles' (cli.detect_reach_error_cycles), 0.14-0.70 -> 0.64-1.13 on the generalisation suite;
 // on this test's frames 0.91 -> 1.02, the median |offset| / sigma 1.30 -> 0.70.
 TEST(LegDetectorTest, ReportedOffsetSigmaHoldsTheModelError) {
-  const OffsetStats scatter_only = PhotorealOffsets(false, DetectorKind::kModelStep, 0.0, 0.0);
-  const OffsetStats with_model = PhotorealOffsets(false, DetectorKind::kModelStep, 3.0, 0.0);
-  const OffsetStats with_reach = PhotorealOffsets(false);
+  const std::vector<OffsetStats> variants =
+      PhotorealOffsets(false, {WithErrorScales(0.0, 0.0), WithErrorScales(3.0, 0.0),
+                               WithKind(DetectorKind::kModelStep)});
+  const OffsetStats &scatter_only = variants[0], &with_model = variants[1], &with_reach = variants[2];
   std::printf("[ figures  ] model detector, camera 1, 3 poses: median |offset| / sigma_offset %.2f with the edge "
               "scatter alone, %.2f with the model error, %.2f with the reach error too (a standard normal: 0.674); "
               "sigma_offset RMS / offset RMS %.2f, %.2f, %.2f\n",
